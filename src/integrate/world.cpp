@@ -4,6 +4,7 @@
 
 #include "contact/hertz_mindlin.hpp"
 #include "core/hash.hpp"
+#include "integrate/invariants.hpp"
 #include "integrate/rotation.hpp"
 
 #include <nlohmann/json.hpp>
@@ -299,6 +300,9 @@ void World::step() {
   ++steps_;
   // time = steps * dt rather than accumulated sums, so long runs and restarts agree exactly.
   time_ = time_offset_ + static_cast<double>(steps_ - step_offset_) * config_.time_step;
+#ifdef CORDEM_VALIDATE
+  check_invariants(*this);
+#endif
 }
 
 void World::run_until(double t_end) {
