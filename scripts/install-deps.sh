@@ -5,6 +5,7 @@ packages=(
   build-essential cmake g++ git pkg-config
   libeigen3-dev libtomlplusplus-dev nlohmann-json3-dev libcli11-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev libomp-dev
+  libopenmpi-dev openmpi-bin
   python3 python3-numpy python3-matplotlib
 )
 missing=()
