@@ -3,7 +3,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=RelWithDebInfo
 
-.PHONY: deps build test paper bench clean
+.PHONY: deps build test paper bench bench-scenarios clean
 
 deps:
 	bash scripts/install-deps.sh
@@ -20,6 +20,9 @@ paper: build
 
 bench: build
 	bash bench/run_kernels.sh $(BUILD)
+
+bench-scenarios: build
+	bash bench/scenarios/run.sh $(BUILD)
 
 clean:
 	rm -rf $(BUILD)

@@ -1,0 +1,320 @@
+# SPDX-License-Identifier: MIT
+# SPDX-FileCopyrightText: cordem developers
+"""Side-by-side scenario benchmarks: cordem, LIGGGHTS and Yade on the same scenes (bench/scenarios/README.md).
+
+Writes the shared states and every code's input (scenes.py), runs each code --repeats times in turn,
+and writes bench/results/<machine>/peers_<date>_{runs,summary,physics}.csv. The physics of each collision
+scene (COR, contact duration) comes from one extra run per code with output every step.
+"""
+import argparse
+import csv
+import datetime
+import json
+import os
+import platform
+import re
+import shutil
+import statistics
+import subprocess
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import scenes  # noqa: E402
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
+
+# Timed steps per case, chosen so that a full run (3 repeats of every code) stays near 10 minutes on a
+# 2-core machine; the collisions run long past separation, which is where a fast-forward pays.
+STEPS = {"spheres": 200000, "clumps": 100000, "bulk10k": 500, "bulk50k": 200}
+PHYSICS_STEPS = {"spheres": 500, "clumps": 2000}
+# Yade's bulk step costs about 10x LIGGGHTS'; it runs a quarter of the steps. The spheres fall 0.2 um in
+# 200 steps, so the per-particle-step cost does not depend on how many steps are timed.
+YADE_BULK_STEP_FACTOR = 0.25
+# The paper's example condition (60 deg, 0.9 m/s) with the a and beta that `cordem collide` solved for it,
+# so the timed rig run skips the search.
+RIG = {"angle": 60.0, "velocity": 0.9, "a_mm": 59.80020769089679, "beta_deg": 49.67200943836984}
+
+
+def machine_name():
+    return re.sub(r"[^A-Za-z0-9_.-]", "_", platform.node())
+
+
+def load1():
+    return os.getloadavg()[0]
+
+
+def timed(cmd, cwd=None, env=None):
+    """Runs cmd under /usr/bin/time -v; returns (stdout+stderr, process seconds, peak RSS kB)."""
+    full = (["/usr/bin/time", "-v"] if os.path.exists("/usr/bin/time") else []) + cmd
+    start = time.perf_counter()
+    p = subprocess.run(full, cwd=cwd, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    wall = time.perf_counter() - start
+    if p.returncode != 0:
+        raise RuntimeError(f"{' '.join(cmd)} failed ({p.returncode}):\n{p.stdout[-3000:]}")
+    m = re.search(r"Maximum resident set size \(kbytes\): (\d+)", p.stdout)
+    return p.stdout, wall, int(m.group(1)) if m else None
+
+
+class Runner:
+    def __init__(self, args):
+        self.cordem = os.path.abspath(args.cordem)
+        self.work = os.path.abspath(args.work)
+        self.scale = args.scale
+        self.cases = json.load(open(os.path.join(self.work, "cases.json")))
+        self.ff_sets = None
+        self.env = dict(os.environ, OMP_NUM_THREADS="1")
+        if os.geteuid() == 0:  # Open MPI refuses root unless told
+            self.env.update(OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
+
+    def steps(self, case):
+        return max(10, int(STEPS[case] * self.scale))
+
+    def detect_fast_forward(self, key):
+        """The --set pair (off, on) if this cordem knows the fast-forward switch, else None."""
+        scene = os.path.join(self.work, "cordem_spheres_physics.toml")
+        out = os.path.join(self.work, "out", "probe")
+        shutil.rmtree(out, ignore_errors=True)
+        p = subprocess.run([self.cordem, "simulate", scene, "--out", out, "--quiet", "--set", f"{key}=false",
+                            "--set", "output.bodies=false", "--set", "output.contacts=false"],
+                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        self.ff_sets = ([f"{key}=false"], [f"{key}=true"]) if p.returncode == 0 else None
+        return self.ff_sets
+
+    # -- one timed run per call: returns a dict with run_s, steps, rss_kb, extra
+
+    def run_cordem(self, case, threads, sets):
+        steps = self.steps(case)
+        scene = os.path.join(self.work, f"cordem_{case}.toml")
+        out = os.path.join(self.work, "out", f"cordem_{case}")
+        shutil.rmtree(out, ignore_errors=True)
+        cmd = [self.cordem, "simulate", scene, "--out", out, "--quiet", "--set", f"simulation.threads={threads}"]
+        for s in sets:
+            cmd += ["--set", s]
+        _, _, rss = timed(cmd, env=self.env)
+        summary = json.load(open(os.path.join(out, "summary.json")))
+        return {"run_s": summary["wall_s"], "steps": summary["steps"], "sim_s": summary["end_time"], "rss_kb": rss}
+
+    def run_liggghts(self, case, procs):
+        steps = self.steps(case)
+        cmd = ["liggghts", "-in", f"in.{case}", "-log", "none", "-echo", "none"]
+        if procs > 1:
+            cmd = ["mpirun", "-np", str(procs)] + cmd
+        text, _, rss = timed(cmd, cwd=self.work, env=self.env)
+        loops = re.findall(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps", text)
+        if not loops:
+            raise RuntimeError(f"LIGGGHTS printed no loop time:\n{text[-3000:]}")
+        run_s, _, n = loops[-1]
+        contacts = re.findall(r"^\s*\d+\s+\d+\s+([0-9.eE+-]+)\s*$", text, re.M)
+        # The timed run is the second `run`: steps - 1; scale to the full count for a per-step figure.
+        return {"run_s": float(run_s) * steps / int(n), "steps": steps, "sim_s": steps * self.cases[case]["time_step"],
+                "rss_kb": rss, "contacts": float(contacts[-1]) / 2 if contacts else None}
+
+    def run_yade(self, case, threads, physics=False):
+        steps = PHYSICS_STEPS[case] if physics else self.steps(case)
+        if case.startswith("bulk"):
+            steps = max(10, int(steps * YADE_BULK_STEP_FACTOR))
+        cmd = ["yade", "-n", "-x", f"-j{threads}", os.path.join(HERE, "yade_scene.py"), self.work, case, str(steps)]
+        if physics:
+            cmd.append("physics")
+        text, _, rss = timed(cmd, env=self.env)
+        m = re.search(r"^RESULT (.*)$", text, re.M)
+        if not m:
+            raise RuntimeError(f"Yade printed no result:\n{text[-3000:]}")
+        r = json.loads(m.group(1))
+        r.update(rss_kb=rss, sim_s=steps * self.cases[case]["time_step"])
+        return r
+
+    def run_rig(self):
+        cmd = [self.cordem, "collide", "--angle", str(RIG["angle"]), "--velocity", str(RIG["velocity"]), "--mode", "rig",
+               "--a", repr(RIG["a_mm"]), "--beta", repr(RIG["beta_deg"]), "--json"]
+        text, wall, rss = timed(cmd, env=self.env)
+        j = json.loads(text[text.index("{"):text.rindex("}") + 1])
+        return {"run_s": wall, "steps": j.get("run", {}).get("steps"), "sim_s": None, "rss_kb": rss,
+                "cor": j.get("cor", {}).get("energetic")}
+
+
+def variants(runner, case):
+    """(code, variant, threads, callable) for every timed configuration of a case."""
+    out = []
+    if case in ("spheres", "clumps"):
+        if runner.ff_sets:
+            off, on = runner.ff_sets
+            out.append(("cordem", "fast_forward_off", 1, lambda: runner.run_cordem(case, 1, off)))
+            out.append(("cordem", "fast_forward_on", 1, lambda: runner.run_cordem(case, 1, on)))
+        else:
+            out.append(("cordem", "default", 1, lambda: runner.run_cordem(case, 1, [])))
+        out.append(("liggghts", "serial", 1, lambda: runner.run_liggghts(case, 1)))
+        out.append(("yade", "serial", 1, lambda: runner.run_yade(case, 1)))
+    elif case.startswith("bulk"):
+        for t in (1, 2):
+            out.append(("cordem", f"threads{t}", t, lambda t=t: runner.run_cordem(case, t, [])))
+            out.append(("liggghts", "serial" if t == 1 else f"mpi{t}", t, lambda t=t: runner.run_liggghts(case, t)))
+            # Yade takes about a minute to build 50k bodies; its 2-thread figure is taken at 10k only.
+            if t == 1 or case == "bulk10k":
+                out.append(("yade", f"threads{t}", t, lambda t=t: runner.run_yade(case, t)))
+    elif case == "rig":
+        out.append(("cordem", "rig_given_a_beta", 1, runner.run_rig))
+    return out
+
+
+def physics(runner, friction=scenes.FRICTION):
+    """COR and contact duration of the two collision scenes, from each code's own output."""
+    rows = []
+
+    def analyse(code, variant, case, cmd, cwd=None):
+        p = subprocess.run(cmd, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        if p.returncode != 0:
+            rows.append({"case": case, "code": code, "variant": variant, "note": p.stdout.strip()[-300:]})
+            return
+        c = json.loads(p.stdout)["collisions"][0]
+        rows.append({"case": case, "code": code, "variant": variant,
+                     "cor_kinematic_centroid": c["cor"]["kinematic_centroid"], "cor_energetic": c["cor"]["energetic"],
+                     "cor_energetic_direct_work": c["cor"]["energetic_direct_work"],
+                     "contact_duration_s": c["contact"]["duration_s"],
+                     "peak_normal_force_N": c["contact"]["peak_normal_force_N"], "max_pairs": c["contact"]["max_pairs"]})
+
+    for case in ("spheres", "clumps"):
+        steps = PHYSICS_STEPS[case]
+        scene = scenes.cordem_scene(runner.work, case, runner.cases[case], steps, physics=True)
+        cordem_variants = [("default", [])]
+        if case == "clumps":
+            # cordem's alternative damping mass, close to Yade's (each sphere's share of the grain's mass).
+            cordem_variants.append(("effective_mass=sphere_share", ["contact.effective_mass=sphere_share"]))
+            cordem_variants.append(("preset=liggghts", ["contact.preset=liggghts"]))
+        for variant, sets in cordem_variants:
+            out = os.path.join(runner.work, "out", f"physics_{case}_{len(rows)}")
+            shutil.rmtree(out, ignore_errors=True)
+            cmd = [runner.cordem, "simulate", scene, "--out", out, "--quiet"]
+            for s in sets:
+                cmd += ["--set", s]
+            subprocess.run(cmd, check=True)
+            analyse("cordem", variant, case, [runner.cordem, "analyze", out, "--json", "--friction", str(friction)])
+        lig = f"in.{case}_physics"
+        subprocess.run(["liggghts", "-in", lig, "-log", "none", "-echo", "none"], cwd=runner.work, check=True,
+                       stdout=subprocess.DEVNULL, env=runner.env)
+        analyse("liggghts", "default", case,
+                [runner.cordem, "analyze", "--format", "liggghts", lig, "--json", "--friction", str(friction)], cwd=runner.work)
+        y = runner.run_yade(case, 1, physics=True)
+        rows.append({"case": case, "code": "yade", "variant": "default",
+                     "cor_kinematic_centroid": y["cor_kinematic_centroid"], "contact_duration_s": y["contact_duration_s"],
+                     "note": f"member mass {y['member_mass_kg']:.4g} kg in Yade's damping, clump {y['clump_mass_kg']:.4g} kg"
+                     if y.get("member_mass_kg") else ""})
+    return rows
+
+
+def write_csv(path, rows, header):
+    with open(path, "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=header, extrasaction="ignore")
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: (f"{v:.6g}" if isinstance(v, float) else v) for k, v in r.items()})
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--cordem", required=True, help="cordem binary")
+    ap.add_argument("--work", default=os.path.join(ROOT, "results", "bench-scenarios"), help="scratch folder")
+    ap.add_argument("--results", default=os.path.join(ROOT, "bench", "results", machine_name()))
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--cases", default="spheres,clumps,bulk10k,bulk50k,rig")
+    ap.add_argument("--scale", type=float, default=1.0, help="multiplies the timed step counts (quick checks)")
+    ap.add_argument("--fast-forward-key", default="simulation.fast_forward",
+                    help="scene key of cordem's free-flight fast-forward (--set KEY=false/true)")
+    ap.add_argument("--no-physics", action="store_true")
+    ap.add_argument("--revision", default="", help="cordem revision, recorded in the CSVs")
+    args = ap.parse_args()
+
+    os.makedirs(args.work, exist_ok=True)
+    cases = scenes.make_states(args.work, os.path.join(ROOT, "data", "grain", "wedge_maize_42.csv"))
+    json.dump(cases, open(os.path.join(args.work, "cases.json"), "w"), indent=1)
+    for case, info in cases.items():
+        steps = max(10, int(STEPS[case] * args.scale))
+        scenes.cordem_scene(args.work, case, info, steps)
+        scenes.liggghts_input(args.work, case, info, steps)
+        if case in PHYSICS_STEPS:
+            scenes.cordem_scene(args.work, case, info, PHYSICS_STEPS[case], physics=True)
+            scenes.liggghts_input(args.work, case, info, PHYSICS_STEPS[case], physics=True)
+    runner = Runner(args)
+    ff = runner.detect_fast_forward(args.fast_forward_key)
+    print(f"fast-forward switch {args.fast_forward_key}: {'found' if ff else 'not in this cordem; one cordem setting timed'}")
+
+    date = datetime.date.today().isoformat()
+    machine = machine_name()
+    selected = args.cases.split(",")
+    plan = [(case, v) for case in selected for v in variants(runner, case)]
+    runs = []
+    for rep in range(args.repeats):
+        for case, (code, variant, threads, fn) in plan:
+            load = load1()
+            r = fn()
+            row = {"date": date, "machine": machine, "revision": args.revision, "case": case, "code": code, "variant": variant, "threads": threads,
+                   "repeat": rep + 1, "load1_before": load, **r}
+            if r.get("steps"):
+                row["ns_per_step"] = 1e9 * r["run_s"] / r["steps"]
+                row["ns_per_particle_step"] = row["ns_per_step"] / cases.get(case, {}).get("particles", 1)
+            if r.get("sim_s"):
+                row["wall_per_simulated_s"] = r["run_s"] / r["sim_s"]
+            runs.append(row)
+            print(f"[{rep + 1}/{args.repeats}] {case:8s} {code:8s} {variant:18s} {r['run_s']:9.4f} s "
+                  f"({row.get('ns_per_step', float('nan')):10.1f} ns/step, load {load:.2f})", flush=True)
+
+    summary = []
+    for case, (code, variant, threads, _) in plan:
+        mine = [r for r in runs if (r["case"], r["code"], r["variant"]) == (case, code, variant)]
+        s = {"date": date, "machine": machine, "revision": args.revision, "case": case, "code": code, "variant": variant, "threads": threads,
+             "repeats": len(mine), "median_run_s": statistics.median(r["run_s"] for r in mine),
+             "median_rss_kb": statistics.median(r["rss_kb"] for r in mine) if mine[0]["rss_kb"] else None,
+             "median_load1": statistics.median(r["load1_before"] for r in mine)}
+        for key in ("ns_per_step", "ns_per_particle_step", "wall_per_simulated_s", "steps"):
+            if mine[0].get(key) is not None:
+                s[key] = statistics.median(r[key] for r in mine)
+        summary.append(s)
+    # Ratios cordem/peer at the same thread count, per simulated second (ns/step where both take every step).
+    for s in summary:
+        if s["code"] != "cordem" or "wall_per_simulated_s" not in s:
+            continue
+        for p in summary:
+            if p["case"] == s["case"] and p["code"] != "cordem" and p["threads"] == s["threads"]:
+                s[f"ratio_vs_{p['code']}"] = s["wall_per_simulated_s"] / p["wall_per_simulated_s"]
+
+    os.makedirs(args.results, exist_ok=True)
+    stem = os.path.join(args.results, f"peers_{date}")
+    run_cols = ["date", "machine", "revision", "case", "code", "variant", "threads", "repeat", "steps", "sim_s", "run_s",
+                "ns_per_step", "ns_per_particle_step", "wall_per_simulated_s", "rss_kb", "contacts", "load1_before"]
+    write_csv(stem + "_runs.csv", runs, run_cols)
+    sum_cols = ["date", "machine", "revision", "case", "code", "variant", "threads", "repeats", "steps", "median_run_s", "ns_per_step",
+                "ns_per_particle_step", "wall_per_simulated_s", "ratio_vs_liggghts", "ratio_vs_yade", "median_rss_kb",
+                "median_load1"]
+    write_csv(stem + "_summary.csv", summary, sum_cols)
+
+    print(f"\n{'case':8s} {'code':8s} {'variant':18s} {'thr':>3s} {'median s':>9s} {'ns/step':>10s} {'ns/p-step':>9s} "
+          f"{'/LIGGGHTS':>9s} {'/Yade':>8s}")
+    for s in summary:
+        def fmt(key, spec):
+            return format(s[key], spec) if s.get(key) is not None else "-".rjust(int(spec.split(".")[0]))
+        print(f"{s['case']:8s} {s['code']:8s} {s['variant']:18s} {s['threads']:3d} {s['median_run_s']:9.4f} "
+              f"{fmt('ns_per_step', '10.1f')} {fmt('ns_per_particle_step', '9.1f')} {fmt('ratio_vs_liggghts', '9.4f')} "
+              f"{fmt('ratio_vs_yade', '8.4f')}")
+
+    if not args.no_physics and ("spheres" in selected or "clumps" in selected):
+        rows = physics(runner)
+        for r in rows:
+            r.update(date=date, machine=machine, revision=args.revision)
+        phys_cols = ["date", "machine", "revision", "case", "code", "variant", "cor_kinematic_centroid", "cor_energetic",
+                     "cor_energetic_direct_work", "contact_duration_s", "peak_normal_force_N", "max_pairs", "note"]
+        write_csv(stem + "_physics.csv", rows, phys_cols)
+        print(f"\n{'case':8s} {'code':8s} {'variant':28s} {'COR kin.':>9s} {'COR e_E':>8s} {'contact us':>10s}")
+        for r in rows:
+            kin = r.get("cor_kinematic_centroid")
+            ee = r.get("cor_energetic")
+            dur = r.get("contact_duration_s")
+            print(f"{r['case']:8s} {r['code']:8s} {r['variant']:28s} {kin if kin is None else format(kin, '9.4f')!s:>9} "
+                  f"{ee if ee is None else format(ee, '8.4f')!s:>8} {dur if dur is None else format(dur * 1e6, '10.1f')!s:>10}"
+                  f" {r.get('note', '')}")
+    print(f"\nwrote {stem}_*.csv")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,266 @@
+# SPDX-License-Identifier: MIT
+# SPDX-FileCopyrightText: cordem developers
+"""Writes the shared initial states of the peer scenarios and, from them, the cordem, LIGGGHTS and Yade inputs.
+
+Every number a code starts from is written once here, into state CSVs; the three codes' inputs are produced
+from those CSVs (Yade reads them itself), so a difference between the codes is never a difference of input.
+"""
+import csv
+import math
+import os
+import random
+import shutil
+
+# Maize of Wang et al. (2020), Table 2 (data/paper/parameters.toml), with e = 0.5 for every pair.
+DENSITY = 1164.0
+POISSON = 0.4
+SHEAR_MODULUS = 1.37e8
+YOUNGS_MODULUS = 2.0 * SHEAR_MODULUS * (1.0 + POISSON)
+RESTITUTION = 0.5
+FRICTION = 0.372
+ROLLING_FRICTION = 0.0607
+STEP_FRACTION = 0.05  # of the Rayleigh step of the smallest sphere, for every case
+
+SPHERE_RADIUS = 0.004       # case 1
+SPHERE_SPEED = 0.5          # each, so 1 m/s closing speed (cases 1 and 2)
+START_GAP = 1e-4            # surface gap at t = 0 (cases 1 and 2)
+BULK_RADIUS = 0.002         # case 3
+BULK_SPACING = 2.2 * BULK_RADIUS
+BULK_JITTER = 0.1 * BULK_RADIUS
+BULK_SEED = 42
+
+
+def rayleigh_step(radius):
+    return math.pi * radius * math.sqrt(DENSITY / SHEAR_MODULUS) / (0.1631 * POISSON + 0.8766)
+
+
+def quat_rotate(q, v):
+    w, x, y, z = q
+    # v' = v + 2 w (u x v) + 2 u x (u x v), u = (x, y, z)
+    ux = (y * v[2] - z * v[1], z * v[0] - x * v[2], x * v[1] - y * v[0])
+    uux = (y * ux[2] - z * ux[1], z * ux[0] - x * ux[2], x * ux[1] - y * ux[0])
+    return tuple(v[i] + 2.0 * w * ux[i] + 2.0 * uux[i] for i in range(3))
+
+
+def read_template(path):
+    """Spheres (x, y, z, r) of a cordem template CSV: principal frame, origin at the centre of mass."""
+    rows = [line for line in open(path) if line.strip() and not line.startswith("#")]
+    reader = csv.DictReader(rows)
+    spheres = [tuple(float(row[k]) for k in ("x", "y", "z", "r")) for row in reader]
+    volume = moments = None
+    for line in open(path):
+        if line.startswith("# principal moments per unit density"):
+            moments = [float(v) for v in line.split(":")[1].split()[:3]]
+        if line.startswith("# volume of the union"):
+            volume = float(line.split(":")[1].split()[0])
+    return spheres, volume, moments
+
+
+def write_csv(path, header, rows):
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(header)
+        for row in rows:
+            w.writerow([repr(v) if isinstance(v, float) else v for v in row])
+
+
+def read_state(path):
+    with open(path) as f:
+        return [{k: (float(v) if k not in ("id", "template") else v) for k, v in row.items()} for row in csv.DictReader(f)]
+
+
+STATE_HEADER = ["id", "template", "radius", "x", "y", "z", "qw", "qx", "qy", "qz", "vx", "vy", "vz"]
+
+
+# ---- shared states -------------------------------------------------------------------------------------------
+
+def make_states(work, template_csv):
+    """Writes state_<case>.csv (and template.csv) under work; returns the case descriptions."""
+    spheres, volume, moments = read_template(template_csv)
+    shutil.copyfile(template_csv, os.path.join(work, "template.csv"))
+    cases = {}
+
+    d = SPHERE_RADIUS + 0.5 * START_GAP
+    write_csv(os.path.join(work, "state_spheres.csv"), STATE_HEADER, [
+        ["1", "", SPHERE_RADIUS, -d, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, SPHERE_SPEED, 0.0, 0.0],
+        ["2", "", SPHERE_RADIUS, d, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, -SPHERE_SPEED, 0.0, 0.0]])
+    cases["spheres"] = {"time_step": STEP_FRACTION * rayleigh_step(SPHERE_RADIUS), "particles": 2}
+
+    # Grain 2 is grain 1 turned 180 deg about z: the same end of each grain leads, centres on the x axis.
+    reach = max(s[0] + s[3] for s in spheres)
+    d = reach + 0.5 * START_GAP
+    write_csv(os.path.join(work, "state_clumps.csv"), STATE_HEADER, [
+        ["1", "grain", 0.0, -d, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, SPHERE_SPEED, 0.0, 0.0],
+        ["2", "grain", 0.0, d, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, -SPHERE_SPEED, 0.0, 0.0]])
+    rmin = min(s[3] for s in spheres)
+    cases["clumps"] = {"time_step": STEP_FRACTION * rayleigh_step(rmin), "particles": 2, "spheres": len(spheres),
+                       "mass": DENSITY * volume, "moments": [DENSITY * m for m in moments]}
+
+    for n in (10000, 50000):
+        side = math.ceil(n ** (1.0 / 3.0))
+        rng = random.Random(BULK_SEED)
+        rows = []
+        # Lattice centres keep one radius from the side walls and floor even at full jitter: no initial overlap.
+        for k in range(side):
+            for j in range(side):
+                for i in range(side):
+                    if len(rows) == n:
+                        break
+                    x = (i + 0.5) * BULK_SPACING + rng.uniform(-BULK_JITTER, BULK_JITTER)
+                    y = (j + 0.5) * BULK_SPACING + rng.uniform(-BULK_JITTER, BULK_JITTER)
+                    z = BULK_RADIUS + BULK_JITTER + k * BULK_SPACING + rng.uniform(-BULK_JITTER, BULK_JITTER)
+                    rows.append([str(len(rows) + 1), "", BULK_RADIUS, x, y, z, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0])
+        write_csv(os.path.join(work, f"state_bulk{n // 1000}k.csv"), STATE_HEADER, rows)
+        layers = math.ceil(n / side ** 2)
+        cases[f"bulk{n // 1000}k"] = {"time_step": STEP_FRACTION * rayleigh_step(BULK_RADIUS), "particles": n,
+                                      "box": [side * BULK_SPACING, side * BULK_SPACING, (layers + 1) * BULK_SPACING]}
+    return cases
+
+
+# ---- cordem ----------------------------------------------------------------------------------------------------
+
+def cordem_scene(work, case, info, steps, physics=False):
+    state = read_state(os.path.join(work, f"state_{case}.csv"))
+    dt = info["time_step"]
+    bulk = case.startswith("bulk")
+    out = [f"# Generated by bench/scenarios/scenes.py from state_{case}.csv.",
+           "[simulation]",
+           f"duration = {steps * dt!r}",
+           f"time_step = {dt!r}",
+           "gravity = [0.0, 0.0, -9.81]" if bulk else "gravity = [0.0, 0.0, 0.0]",
+           "threads = 1", "",
+           "[materials.maize]", f"density = {DENSITY!r}", f"poisson_ratio = {POISSON!r}",
+           f"shear_modulus = {SHEAR_MODULUS!r}", "",
+           "[[interactions]]", 'materials = ["maize", "maize"]', f"restitution = {RESTITUTION!r}",
+           f"static_friction = {FRICTION!r}", f"rolling_friction = {ROLLING_FRICTION!r}", ""]
+    if case == "clumps":
+        out += ["[templates.grain]", 'csv = "template.csv"', ""]
+    if bulk:
+        lx, ly, _ = info["box"]
+        for point, normal in (([0, 0, 0], [0, 0, 1]), ([0, 0, 0], [1, 0, 0]), ([lx, 0, 0], [-1, 0, 0]),
+                              ([0, 0, 0], [0, 1, 0]), ([0, ly, 0], [0, -1, 0])):
+            out += ["[[walls]]", 'type = "plane"', 'material = "maize"',
+                    f"point = [{float(point[0])!r}, {float(point[1])!r}, {float(point[2])!r}]",
+                    f"normal = [{float(normal[0])}, {float(normal[1])}, {float(normal[2])}]", ""]
+    for b in state:
+        out.append("[[bodies]]")
+        out.append(f"id = {b['id']}")
+        out.append(f'template = "{b["template"]}"' if b["template"] else f"radius = {b['radius']!r}")
+        out.append('material = "maize"')
+        out.append(f"position = [{b['x']!r}, {b['y']!r}, {b['z']!r}]")
+        if any(b[k] != 0.0 for k in ("vx", "vy", "vz")):
+            out.append(f"velocity = [{b['vx']!r}, {b['vy']!r}, {b['vz']!r}]")
+        if b["qw"] != 1.0:
+            out.append(f"orientation = [{b['qw']!r}, {b['qx']!r}, {b['qy']!r}, {b['qz']!r}]")
+    out += ["", "[output]"]
+    if physics:
+        # Every step through the collision, so the analyser sees the whole contact.
+        out += [f"interval = {dt!r}", 'trigger = "never"', "final_checkpoint = false"]
+    else:
+        out += [f"interval = {steps * dt!r}", 'trigger = "never"', "bodies = false", "contacts = false",
+                "final_checkpoint = false"]
+    name = os.path.join(work, f"cordem_{case}{'_physics' if physics else ''}.toml")
+    open(name, "w").write("\n".join(out) + "\n")
+    return name
+
+
+# ---- LIGGGHTS --------------------------------------------------------------------------------------------------
+
+LIGGGHTS_MODEL = "model hertz tangential history rolling_friction cdt"
+
+
+def liggghts_head(extent, dt):
+    lo, hi = extent
+    return [
+        "atom_style      granular", "atom_modify     map array", "boundary        f f f", "newton          off",
+        "communicate     single vel yes", "units           si", "processors      * * *",
+        f"region          domain block {lo[0]!r} {hi[0]!r} {lo[1]!r} {hi[1]!r} {lo[2]!r} {hi[2]!r} units box",
+        "create_box      1 domain",
+        f"neighbor        {0.1 * BULK_RADIUS!r} bin", "neigh_modify    delay 0",
+        f"fix             m1 all property/global youngsModulus peratomtype {YOUNGS_MODULUS!r}",
+        f"fix             m2 all property/global poissonsRatio peratomtype {POISSON!r}",
+        f"fix             m3 all property/global coefficientRestitution peratomtypepair 1 {RESTITUTION!r}",
+        f"fix             m4 all property/global coefficientFriction peratomtypepair 1 {FRICTION!r}",
+        f"fix             m5 all property/global coefficientRollingFriction peratomtypepair 1 {ROLLING_FRICTION!r}",
+        f"pair_style      gran {LIGGGHTS_MODEL}", "pair_coeff      * *", f"timestep        {dt!r}"]
+
+
+def liggghts_input(work, case, info, steps, physics=False):
+    state = read_state(os.path.join(work, f"state_{case}.csv"))
+    dt = info["time_step"]
+    lines = [f"# Generated by bench/scenarios/scenes.py from state_{case}.csv."]
+    # The first `run 1` does setup and (for clumps) the insertion; only the second run's loop time is counted.
+    if case == "spheres":
+        span = 0.3
+        lines += liggghts_head(((-span, -0.01, -0.01), (span, 0.01, 0.01)), dt)
+        for b in state:
+            lines.append(f"create_atoms    1 single {b['x']!r} {b['y']!r} {b['z']!r} units box")
+        for i, b in enumerate(state, 1):
+            lines.append(f"set             atom {i} diameter {2 * b['radius']!r} density {DENSITY!r} "
+                         f"vx {b['vx']!r} vy {b['vy']!r} vz {b['vz']!r}")
+        lines.append("fix             integr all nve/sphere")
+        if physics:
+            lines += ["compute         cpgl all pair/gran/local id pos force contactPoint delta",
+                      "dump            atoms all custom 1 atoms.dump id type mass radius x y z vx vy vz omegax omegay omegaz",
+                      'dump_modify     atoms sort id format "%d %d' + " %.17g" * 11 + '"',
+                      "dump            contacts all local 1 contacts.dump " + " ".join(f"c_cpgl[{k}]" for k in range(1, 17)),
+                      'dump_modify     contacts format "' + " ".join(["%.17g"] * 16) + '"']
+        lines += ["thermo          0", "run             1", f"run             {steps - 1}"]
+    elif case == "clumps":
+        span = 0.15
+        lines += liggghts_head(((-span, -0.02, -0.02), (span, 0.02, 0.02)), dt)
+        m = info["moments"]
+        lines += ["fix             ms all multisphere",
+                  f"fix             grain all particletemplate/multisphere 15485863 atom_type 1 density constant {DENSITY!r} "
+                  f"nspheres {info['spheres']} ntry 1000000 spheres file template.lig scale 1.0 type 1 "
+                  f"mass {info['mass']!r} use_density inertia_tensor {m[0]!r} 0 0 {m[1]!r} 0 {m[2]!r}",
+                  "fix             pdd all particledistribution/discrete 32452843 1 grain 1.0"]
+        # LIGGGHTS inserts a clump only at a random point of a region of at least 1e-10 m^3. Congruent regions
+        # and one seed give both grains the same offset, so the scene is the shared one translated (< 0.9 mm).
+        half = 5e-4
+        for i, b in enumerate(state, 1):
+            lines += [f"region          r{i} block {b['x'] - half!r} {b['x'] + half!r} {b['y'] - half!r} {b['y'] + half!r} "
+                      f"{b['z'] - half!r} {b['z'] + half!r} units box",
+                      f"fix             ins{i} all insert/pack seed 32452867 distributiontemplate pdd "
+                      f"vel constant {b['vx']!r} {b['vy']!r} {b['vz']!r} orientation constant "
+                      f"{b['qw']!r} {b['qx']!r} {b['qy']!r} {b['qz']!r} insert_every once overlapcheck yes all_in no "
+                      f"particles_in_region 1 region r{i}"]
+        if physics:
+            props = [("bid", "id_multisphere"), ("bm", "masstotal"), ("bx", "xcm"), ("bv", "vcm"), ("bw", "omega"),
+                     ("bq", "quat"), ("bi", "inertia")]
+            lines += [f"compute         {c} all multisphere property {p}" for c, p in props]
+            lines += ["compute         cpgl all pair/gran/local pos id force delta contactPoint ms_id",
+                      "dump            bodies all local 1 bodies.dump c_bid c_bm c_bx[1] c_bx[2] c_bx[3] c_bv[1] c_bv[2] c_bv[3] "
+                      "c_bw[1] c_bw[2] c_bw[3] c_bq[1] c_bq[2] c_bq[3] c_bq[4] c_bi[1] c_bi[2] c_bi[3]",
+                      'dump_modify     bodies format "%.0f' + " %.15g" * 17 + '"',
+                      "dump            contacts all local 1 clump_contacts.dump " + " ".join(f"c_cpgl[{k}]" for k in range(1, 19)),
+                      'dump_modify     contacts format "' + " ".join(["%.15g"] * 6 + ["%.0f"] * 3 + ["%.15g"] * 7 + ["%.0f"] * 2) + '"']
+        lines += ["thermo          0", "run             1", f"run             {steps - 1}"]
+        with open(os.path.join(work, "template.lig"), "w") as f:
+            for s in read_template(os.path.join(work, "template.csv"))[0]:
+                f.write(f"{s[0]!r} {s[1]!r} {s[2]!r} {s[3]!r}\n")
+    else:
+        lx, ly, lz = info["box"]
+        margin = BULK_SPACING
+        lines += liggghts_head(((-margin, -margin, -margin), (lx + margin, ly + margin, lz + margin)), dt)
+        lines = [l for l in lines if not l.startswith(("region", "create_box"))]
+        data = os.path.join(work, f"{case}.data")
+        with open(data, "w") as f:
+            f.write(f"LIGGGHTS data file, generated from state_{case}.csv\n\n{len(state)} atoms\n1 atom types\n\n")
+            f.write(f"{-margin!r} {lx + margin!r} xlo xhi\n{-margin!r} {ly + margin!r} ylo yhi\n"
+                    f"{-margin!r} {lz + margin!r} zlo zhi\n\nAtoms\n\n")
+            for b in state:
+                f.write(f"{b['id']} 1 {2 * b['radius']!r} {DENSITY!r} {b['x']!r} {b['y']!r} {b['z']!r}\n")
+        at = lines.index("processors      * * *") + 1
+        lines.insert(at, f"read_data       {case}.data")
+        walls = [("floor", "zplane", 0.0), ("xlo", "xplane", 0.0), ("xhi", "xplane", lx),
+                 ("ylo", "yplane", 0.0), ("yhi", "yplane", ly)]
+        lines += [f"fix             w{name} all wall/gran {LIGGGHTS_MODEL} primitive type 1 {plane} {pos!r}"
+                  for name, plane, pos in walls]
+        lines += ["fix             gravity all gravity 9.81 vector 0.0 0.0 -1.0", "fix             integr all nve/sphere",
+                  "compute         contacts all contact/atom", "compute         total all reduce sum c_contacts",
+                  "thermo_style    custom step atoms c_total", f"thermo          {steps}",
+                  "run             1", f"run             {steps - 1}"]
+    name = os.path.join(work, f"in.{case}{'_physics' if physics else ''}")
+    open(name, "w").write("\n".join(lines) + "\n")
+    return name
