@@ -27,7 +27,7 @@ ROOT = os.path.dirname(os.path.dirname(HERE))
 
 # Timed steps per case, chosen so that a full run (3 repeats of every code) stays near 10 minutes on a
 # 2-core machine; the collisions run long past separation, which is where a fast-forward pays.
-STEPS = {"spheres": 200000, "clumps": 100000, "bulk10k": 500, "bulk50k": 200}
+STEPS = {"spheres": 200000, "clumps": 100000, "bulk10k": 500, "bulk50k": 200, "touch10k": 100}
 PHYSICS_STEPS = {"spheres": 500, "clumps": 2000}
 # Yade's bulk step costs about 10x LIGGGHTS'; it runs a quarter of the steps. The spheres fall 0.2 um in
 # 200 steps, so the per-particle-step cost does not depend on how many steps are timed.
@@ -94,7 +94,9 @@ class Runner:
             cmd += ["--set", s]
         _, _, rss = timed(cmd, env=self.env)
         summary = json.load(open(os.path.join(out, "summary.json")))
-        return {"run_s": summary["wall_s"], "steps": summary["steps"], "sim_s": summary["end_time"], "rss_kb": rss}
+        contacts = summary["contact_rows"] / summary["samples"] if summary.get("contact_rows") else None
+        return {"run_s": summary["wall_s"], "steps": summary["steps"], "sim_s": summary["end_time"], "rss_kb": rss,
+                "contacts": contacts}
 
     def run_liggghts(self, case, procs):
         steps = self.steps(case)
@@ -113,7 +115,7 @@ class Runner:
 
     def run_yade(self, case, threads, physics=False):
         steps = PHYSICS_STEPS[case] if physics else self.steps(case)
-        if case.startswith("bulk"):
+        if scenes.is_bulk(case):
             steps = max(10, int(steps * YADE_BULK_STEP_FACTOR))
         cmd = ["yade", "-n", "-x", f"-j{threads}", os.path.join(HERE, "yade_scene.py"), self.work, case, str(steps)]
         if physics:
@@ -154,6 +156,10 @@ def variants(runner, case):
             # Yade takes about a minute to build 50k bodies; its 2-thread figure is taken at 10k only.
             if t == 1 or case == "bulk10k":
                 out.append(("yade", f"threads{t}", t, lambda t=t: runner.run_yade(case, t)))
+    elif case == "touch10k":
+        out.append(("cordem", "threads1", 1, lambda: runner.run_cordem(case, 1, [])))
+        out.append(("liggghts", "serial", 1, lambda: runner.run_liggghts(case, 1)))
+        out.append(("yade", "threads1", 1, lambda: runner.run_yade(case, 1)))
     elif case == "rig":
         out.append(("cordem", "rig_given_a_beta", 1, runner.run_rig))
     return out
@@ -204,6 +210,35 @@ def physics(runner, friction=scenes.FRICTION):
     return rows
 
 
+def memory_rows(summary, runs, cases):
+    """Bytes per sphere (50k minus 10k bulk) and per contact (dense minus sparse 10k lattice), peak RSS, 1 thread."""
+    def rss(case, code):
+        for s in summary:
+            if (s["case"], s["code"], s["threads"]) == (case, code, 1) and s.get("median_rss_kb") \
+                    and s["variant"] != "fast_forward_on":
+                return s["median_rss_kb"]
+        return None
+
+    def contacts(case, code):
+        counts = [r["contacts"] for r in runs if (r["case"], r["code"]) == (case, code) and r.get("contacts")]
+        return statistics.median(counts) if counts else None
+
+    rows = []
+    for code in ("cordem", "liggghts", "yade"):
+        r10, r50, rt = rss("bulk10k", code), rss("bulk50k", code), rss("touch10k", code)
+        if r10 is None:
+            continue
+        row = {"code": code, "rss_kb_bulk10k": r10, "rss_kb_bulk50k": r50, "rss_kb_touch10k": rt}
+        if r50 is not None:
+            row["bytes_per_sphere"] = 1024.0 * (r50 - r10) / (cases["bulk50k"]["particles"] - cases["bulk10k"]["particles"])
+        n = contacts("touch10k", code)
+        if rt is not None and n:
+            row["contacts_touch10k"] = n
+            row["bytes_per_contact"] = 1024.0 * (rt - r10) / n
+        rows.append(row)
+    return rows
+
+
 def write_csv(path, rows, header):
     with open(path, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=header, extrasaction="ignore")
@@ -218,7 +253,7 @@ def main():
     ap.add_argument("--work", default=os.path.join(ROOT, "results", "bench-scenarios"), help="scratch folder")
     ap.add_argument("--results", default=os.path.join(ROOT, "bench", "results", machine_name()))
     ap.add_argument("--repeats", type=int, default=3)
-    ap.add_argument("--cases", default="spheres,clumps,bulk10k,bulk50k,rig")
+    ap.add_argument("--cases", default="spheres,clumps,bulk10k,bulk50k,touch10k,rig")
     ap.add_argument("--scale", type=float, default=1.0, help="multiplies the timed step counts (quick checks)")
     ap.add_argument("--fast-forward-key", default="simulation.fast_forward",
                     help="scene key of cordem's free-flight fast-forward (--set KEY=false/true)")
@@ -297,6 +332,17 @@ def main():
         print(f"{s['case']:8s} {s['code']:8s} {s['variant']:18s} {s['threads']:3d} {s['median_run_s']:9.4f} "
               f"{fmt('ns_per_step', '10.1f')} {fmt('ns_per_particle_step', '9.1f')} {fmt('ratio_vs_liggghts', '9.4f')} "
               f"{fmt('ratio_vs_yade', '8.4f')}")
+
+    memory = memory_rows(summary, runs, cases)
+    for r in memory:
+        r.update(date=date, machine=machine, revision=args.revision)
+    write_csv(stem + "_memory.csv", memory, ["date", "machine", "revision", "code", "bytes_per_sphere", "bytes_per_contact",
+                                              "contacts_touch10k", "rss_kb_bulk10k", "rss_kb_bulk50k", "rss_kb_touch10k"])
+    if memory:
+        print(f"\n{'code':8s} {'B/sphere':>9s} {'B/contact':>9s}  (peak RSS, 1 thread: 50k - 10k spheres; dense - sparse 10k)")
+        for r in memory:
+            bs, bc = r.get("bytes_per_sphere"), r.get("bytes_per_contact")
+            print(f"{r['code']:8s} {bs if bs is None else format(bs, '9.0f')!s:>9} {bc if bc is None else format(bc, '9.0f')!s:>9}")
 
     if not args.no_physics and ("spheres" in selected or "clumps" in selected):
         rows = physics(runner)

@@ -21,7 +21,7 @@ work, case, steps = sys.argv[1], sys.argv[2], int(sys.argv[3])
 physics = len(sys.argv) > 4 and sys.argv[4] == "physics"
 info = json.load(open(os.path.join(work, "cases.json")))[case]
 state = scenes.read_state(os.path.join(work, f"state_{case}.csv"))
-bulk = case.startswith("bulk")
+bulk = scenes.is_bulk(case)
 
 maize = O.materials.append(FrictMat(young=scenes.YOUNGS_MODULUS, poisson=scenes.POISSON, density=scenes.DENSITY,
                                     frictionAngle=math.atan(scenes.FRICTION)))
