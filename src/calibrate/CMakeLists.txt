@@ -18,6 +18,7 @@ cordem_module(calibrate
     golden_section.cpp
     inputs.cpp
     journal.cpp
+    mpi_farm.cpp
     outputs.cpp
     progress.cpp
     quadratic_fit.cpp
@@ -28,3 +29,7 @@ cordem_module(calibrate
     ${CMAKE_CURRENT_BINARY_DIR}/builtin_data.cpp
   DEPS cordem_core cordem_io tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt Eigen3::Eigen
        Threads::Threads)
+if(CORDEM_HAVE_MPI)
+  target_link_libraries(cordem_calibrate PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(cordem_calibrate PRIVATE CORDEM_HAVE_MPI=1 OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+endif()

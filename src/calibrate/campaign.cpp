@@ -4,6 +4,7 @@
 #include "calibrate/campaign.hpp"
 
 #include "calibrate/journal.hpp"
+#include "calibrate/mpi_farm.hpp"
 #include "calibrate/outputs.hpp"
 #include "calibrate/random.hpp"
 #include "calibrate/scheduler.hpp"
@@ -13,8 +14,11 @@
 
 #include <fmt/format.h>
 
+#include <charconv>
 #include <chrono>
 #include <cmath>
+#include <map>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <thread>
@@ -140,6 +144,27 @@ void robust_method(ConditionResult& result, const MethodOptions& options, StageL
 
 std::string hex_double(double v) { return fmt::format("{:a}", v); }
 
+// A simulation as payload lines (round-trip numbers), the only thing a worker rank receives.
+std::string simulation_payload(const Condition& c, double input_cor, int repeat, std::uint64_t seed) {
+  return fmt::format("impact_angle_deg={}\nimpact_velocity_m_s={}\nkinematic_cor_mean={}\nkinematic_cor_stdev={}\n"
+                     "line={}\ninput_cor={}\nrepeat={}\nseed={}\n",
+                     io::format_double(c.impact_angle_deg), io::format_double(c.impact_velocity_m_s),
+                     io::format_double(c.kinematic_cor_mean), io::format_double(c.kinematic_cor_stdev), c.line,
+                     io::format_double(input_cor), repeat, seed);
+}
+
+template <class T>
+T payload_value(const std::map<std::string, std::string>& kv, const std::string& name) {
+  const auto it = kv.find(name);
+  T v{};
+  if (it == kv.end()) throw std::runtime_error(fmt::format("simulation payload lacks {}", name));
+  const std::string& s = it->second;
+  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (ec != std::errc() || ptr != s.data() + s.size())
+    throw std::runtime_error(fmt::format("simulation payload: bad {} '{}'", name, s));
+  return v;
+}
+
 std::uint64_t bootstrap_seed_for(std::uint64_t campaign_seed, const Condition& c) {
   return mix_in(mix_in(mix_in(campaign_seed, std::uint64_t{0xb0075742}), c.impact_angle_deg), c.impact_velocity_m_s);
 }
@@ -230,7 +255,32 @@ std::string campaign_manifest(const CampaignInputs& inputs, const CampaignOption
   return out;
 }
 
-CampaignRun run_campaign(const CampaignInputs& inputs, const CampaignOptions& options, const ForwardModelInfo& model) {
+TaskEvaluator simulation_evaluator(ForwardModel model) {
+  return [model = std::move(model)](const std::string& payload) {
+    std::map<std::string, std::string> kv;
+    std::size_t pos = 0;
+    while (pos < payload.size()) {
+      const auto nl = std::min(payload.find('\n', pos), payload.size());
+      const std::string line = payload.substr(pos, nl - pos);
+      const auto eq = line.find('=');
+      if (eq != std::string::npos) kv[line.substr(0, eq)] = line.substr(eq + 1);
+      pos = nl + 1;
+    }
+    Condition c;
+    c.impact_angle_deg = payload_value<double>(kv, "impact_angle_deg");
+    c.impact_velocity_m_s = payload_value<double>(kv, "impact_velocity_m_s");
+    c.kinematic_cor_mean = payload_value<double>(kv, "kinematic_cor_mean");
+    c.kinematic_cor_stdev = payload_value<double>(kv, "kinematic_cor_stdev");
+    c.line = payload_value<long>(kv, "line");
+    const auto input_cor = payload_value<double>(kv, "input_cor");
+    const auto repeat = payload_value<int>(kv, "repeat");
+    const auto seed = payload_value<std::uint64_t>(kv, "seed");
+    return format_evaluation(model(c, input_cor, repeat, seed));
+  };
+}
+
+CampaignRun run_campaign(const CampaignInputs& inputs, const CampaignOptions& options, const ForwardModelInfo& model,
+                         const MpiSession* session) {
   const auto start = std::chrono::steady_clock::now();
   CampaignRun run;
   const MethodOptions& m = options.method;
@@ -241,7 +291,11 @@ CampaignRun run_campaign(const CampaignInputs& inputs, const CampaignOptions& op
     fmt::print(stderr, "calibrate: resuming: {} finished simulations in the journal\n", journal.loaded_entries());
   progress.plan(planned_simulations(m) * static_cast<long>(inputs.conditions.size()), m.method == Method::robust);
 
-  Scheduler scheduler(options.jobs, model.evaluate, journal, progress);
+  Scheduler scheduler(options.jobs, simulation_evaluator(model.evaluate), journal, progress);
+  // Declared after the scheduler, so it stops the other ranks before the scheduler goes.
+  std::optional<RemoteRanks> remote;
+  if (session && session->size() > 1) remote.emplace(*session, scheduler);
+  if (session) scheduler.set_local_host(session->host());
   const std::size_t n = inputs.conditions.size();
   run.results.resize(n);
   std::vector<std::exception_ptr> errors(n);
@@ -252,31 +306,36 @@ CampaignRun run_campaign(const CampaignInputs& inputs, const CampaignOptions& op
     drivers.emplace_back([&, i] {
       const Condition& c = inputs.conditions[i];
       ConditionEvaluator evaluate = [&](const std::vector<StageRequest>& requests) {
-        std::vector<SimulationRequest> sims;
+        std::vector<Task> sims;
         for (const auto& req : requests)
           for (int r = 0; r < m.repeats; ++r) {
-            SimulationRequest s;
-            s.condition = c;
-            s.input_cor = req.input_cor;
-            s.repeat = r;
-            s.seed = repeat_seed(options.seed, c, r);
+            const std::uint64_t seed = repeat_seed(options.seed, c, r);
+            Task s;
             s.description = fmt::format(
                 "cordem_version={}\nmodel={}\nparameters_sha256={}\nimpact_angle_deg={}\nimpact_velocity_m_s={}\n"
                 "kinematic_cor_mean={}\nkinematic_cor_stdev={}\ninput_cor={}\ninput_cor_hex={}\nrepeat={}\nseed={}\n",
                 kVersion, model.identity, inputs.parameters_file.sha256, io::format_double(c.impact_angle_deg),
                 io::format_double(c.impact_velocity_m_s), io::format_double(c.kinematic_cor_mean),
                 io::format_double(c.kinematic_cor_stdev), io::format_double(req.input_cor), hex_double(req.input_cor), r,
-                s.seed);
+                seed);
             s.key = Sha256::hex(s.description);
+            s.payload = simulation_payload(c, req.input_cor, r, seed);
+            s.affinity = {fmt::format("{},{}", io::format_double(c.impact_angle_deg),
+                                      io::format_double(c.impact_velocity_m_s)),
+                          r};
+            s.label = fmt::format("{} deg, {} m/s, input COR {}, repeat {}", c.impact_angle_deg,
+                                  c.impact_velocity_m_s, req.input_cor, r);
             sims.push_back(std::move(s));
           }
-        const auto evs = scheduler.run(sims);
+        const auto texts = scheduler.run(sims);
         std::vector<RepeatSet> out(requests.size());
         for (std::size_t q = 0; q < requests.size(); ++q)
           for (int r = 0; r < m.repeats; ++r) {
             const std::size_t idx = q * static_cast<std::size_t>(m.repeats) + static_cast<std::size_t>(r);
-            out[q].evaluations.push_back(evs[idx]);
-            out[q].seeds.push_back(sims[idx].seed);
+            const auto ev = parse_evaluation(texts[idx]);
+            if (!ev) throw std::runtime_error(fmt::format("incomplete result for {}", sims[idx].label));
+            out[q].evaluations.push_back(*ev);
+            out[q].seeds.push_back(repeat_seed(options.seed, c, r));
             out[q].keys.push_back(sims[idx].key);
           }
         return out;
@@ -298,6 +357,7 @@ CampaignRun run_campaign(const CampaignInputs& inputs, const CampaignOptions& op
 
   run.simulations_run = scheduler.simulations_run();
   run.simulations_from_journal = scheduler.simulations_from_journal();
+  run.ranks = scheduler.ranks();
   for (const auto& r : run.results) run.simulations += r.simulations();
   write_outputs(options.out_dir, inputs, options, model, run.results);
   run.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

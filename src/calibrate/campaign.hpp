@@ -10,6 +10,7 @@
 #include "calibrate/progress.hpp"
 #include "calibrate/quadratic_fit.hpp"
 #include "calibrate/root_finder.hpp"
+#include "calibrate/scheduler.hpp"
 
 #include <cstdint>
 #include <filesystem>
@@ -110,6 +111,12 @@ long planned_simulations(const MethodOptions& options);
 /// numbers), derived from the campaign seed and the condition's values, not its row number.
 std::uint64_t repeat_seed(std::uint64_t campaign_seed, const Condition& condition, int repeat);
 
+class MpiSession;
+
+/// The campaign's evaluator: decodes a simulation payload (condition, input COR, repeat, seed),
+/// runs the model and writes the Evaluation as journal lines. Every rank of a farm uses it.
+TaskEvaluator simulation_evaluator(ForwardModel model);
+
 struct CampaignOptions {
   MethodOptions method;
   std::uint64_t seed = 1;
@@ -130,12 +137,16 @@ struct CampaignRun {
   long simulations = 0;               ///< distinct simulations of the campaign
   long simulations_run = 0;           ///< computed by this invocation
   long simulations_from_journal = 0;  ///< taken from the journal
+  std::vector<RankWork> ranks;        ///< who computed what (rank 0 only, without MPI)
   double wall_seconds = 0.0;
   std::string journal_message;        ///< set when an old journal was invalidated
 };
 
-/// Runs (or resumes) the campaign into options.out_dir and writes every output file.
-CampaignRun run_campaign(const CampaignInputs& inputs, const CampaignOptions& options, const ForwardModelInfo& model);
+/// Runs (or resumes) the campaign into options.out_dir and writes every output file. With a
+/// session of several ranks (rank 0 calls this; the others serve_tasks), simulations are spread
+/// over every rank; the files are the same bytes whatever the ranks, jobs or interruptions.
+CampaignRun run_campaign(const CampaignInputs& inputs, const CampaignOptions& options, const ForwardModelInfo& model,
+                         const MpiSession* session = nullptr);
 
 /// The manifest text: the inputs that decide every simulation (journal validity).
 std::string campaign_manifest(const CampaignInputs& inputs, const CampaignOptions& options, const ForwardModelInfo& model);

@@ -90,7 +90,9 @@ std::optional<Evaluation> parse_evaluation(const std::string& text) {
   return ev;
 }
 
-Journal::Journal(std::filesystem::path dir, const std::string& manifest, std::string& message) : dir_(std::move(dir)) {
+Journal::Journal(std::filesystem::path dir, const std::string& manifest, std::string& message, EntryCheck complete)
+    : dir_(std::move(dir)) {
+  if (!complete) complete = [](const std::string& text) { return parse_evaluation(text).has_value(); };
   namespace fs = std::filesystem;
   fs::create_directories(dir_);
   const fs::path manifest_path = dir_ / kManifestName;
@@ -133,12 +135,14 @@ Journal::Journal(std::filesystem::path dir, const std::string& manifest, std::st
       continue;
     }
     const std::string text = slurp(p);
-    if (text.rfind(kEntryHeader, 0) != 0) {
+    const std::string header = std::string(kEntryHeader) + "\n";
+    if (text.rfind(header, 0) != 0) {
       to_remove.push_back(p);
       continue;
     }
-    if (auto ev = parse_evaluation(text)) {
-      entries_[p.stem().string()] = *ev;
+    std::string body = text.substr(header.size());
+    if (complete(body)) {
+      entries_[p.stem().string()] = std::move(body);
     } else {
       to_remove.push_back(p);
     }
@@ -149,17 +153,27 @@ Journal::Journal(std::filesystem::path dir, const std::string& manifest, std::st
 }
 
 std::optional<Evaluation> Journal::find(const std::string& key) const {
+  const auto text = find_text(key);
+  if (!text) return std::nullopt;
+  return parse_evaluation(*text);
+}
+
+void Journal::record(const std::string& key, const std::string& description, const Evaluation& ev) {
+  record_text(key, description, format_evaluation(ev));
+}
+
+std::optional<std::string> Journal::find_text(const std::string& key) const {
   const std::lock_guard lock(mutex_);
   auto it = entries_.find(key);
   if (it == entries_.end()) return std::nullopt;
   return it->second;
 }
 
-void Journal::record(const std::string& key, const std::string& description, const Evaluation& ev) {
-  const std::string text = fmt::format("{}\n{}{}", kEntryHeader, description, format_evaluation(ev));
-  write_file_atomic(dir_ / (key + kEntrySuffix), text);
+void Journal::record_text(const std::string& key, const std::string& description, const std::string& result) {
+  const std::string body = description + result;
+  write_file_atomic(dir_ / (key + kEntrySuffix), fmt::format("{}\n{}", kEntryHeader, body));
   const std::lock_guard lock(mutex_);
-  entries_[key] = ev;
+  entries_[key] = body;
 }
 
 }  // namespace cordem::calibrate

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -19,6 +20,10 @@ std::string format_evaluation(const Evaluation& ev);
 /// Returns nothing when the text is not a complete entry.
 std::optional<Evaluation> parse_evaluation(const std::string& text);
 
+/// Whether an entry's text (description and result lines) is complete; entries that are not
+/// are removed when the journal is opened. The default accepts what parse_evaluation accepts.
+using EntryCheck = std::function<bool(const std::string& text)>;
+
 /// The journal folder holds manifest.txt (the inputs that determine every result) and one
 /// <key>.sim per finished simulation, each written by write_file_atomic (temporary file,
 /// fsync, rename), so a kill at any moment leaves only complete entries. One file per
@@ -28,18 +33,22 @@ class Journal {
  public:
   /// Opens (creating) the folder. When an existing manifest differs from `manifest`, every
   /// entry is discarded and `message` says which manifest lines changed.
-  Journal(std::filesystem::path dir, const std::string& manifest, std::string& message);
+  Journal(std::filesystem::path dir, const std::string& manifest, std::string& message, EntryCheck complete = {});
 
   std::optional<Evaluation> find(const std::string& key) const;
   /// Records a finished simulation; `description` (the inputs, readable) is stored beside it.
   void record(const std::string& key, const std::string& description, const Evaluation& ev);
+  /// The same for any result written as name=value lines (cordem sweep's rows). find_text returns
+  /// the entry's description and result lines; readers pick the names they need.
+  std::optional<std::string> find_text(const std::string& key) const;
+  void record_text(const std::string& key, const std::string& description, const std::string& result);
   std::size_t loaded_entries() const { return loaded_; }
   const std::filesystem::path& dir() const { return dir_; }
 
  private:
   std::filesystem::path dir_;
   mutable std::mutex mutex_;
-  std::map<std::string, Evaluation> entries_;
+  std::map<std::string, std::string> entries_;  // key -> text after the header line
   std::size_t loaded_ = 0;
 };
 

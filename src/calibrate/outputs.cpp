@@ -320,9 +320,17 @@ void write_timing(const std::filesystem::path& dir, const CampaignOptions& optio
   j["simulations"] = run.simulations;
   j["simulations_run"] = run.simulations_run;
   j["simulations_from_journal"] = run.simulations_from_journal;
+  int threads = 0;
+  for (const auto& r : run.ranks) threads += r.jobs;
+  threads = std::max(threads, options.jobs);
   j["core_seconds_per_simulation"] =
-      run.simulations_run > 0 ? Json(run.wall_seconds * options.jobs / static_cast<double>(run.simulations_run)) : Json(nullptr);
+      run.simulations_run > 0 ? Json(run.wall_seconds * threads / static_cast<double>(run.simulations_run)) : Json(nullptr);
   j["journal_invalidated"] = !run.journal_message.empty();
+  // One entry per MPI rank (one without MPI): its host, threads and the simulations it computed.
+  j["processes"] = std::max<std::size_t>(run.ranks.size(), 1);
+  j["ranks"] = Json::array();
+  for (const auto& r : run.ranks)
+    j["ranks"].push_back({{"rank", r.rank}, {"host", r.host}, {"jobs", r.jobs}, {"simulations_run", r.simulations_run}});
   write_file_atomic(dir / "timing.json", j.dump(2) + "\n");
 }
 

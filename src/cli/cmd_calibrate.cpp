@@ -4,6 +4,7 @@
 #include "calibrate/campaign.hpp"
 #include "calibrate/forward_model.hpp"
 #include "calibrate/inputs.hpp"
+#include "calibrate/mpi_farm.hpp"
 #include "cli/command_registry.hpp"
 #include "core/error.hpp"
 
@@ -11,6 +12,7 @@
 
 #include <map>
 #include <memory>
+#include <optional>
 #include <thread>
 
 namespace cordem::cli {
@@ -35,21 +37,47 @@ struct CalibrateArgs {
   std::string progress = "auto";
   std::string model = calibrate::kDemModelName;
   bool list_models = false;
+  bool jobs_given = false;
 };
 
-void run(const CalibrateArgs& a) {
+// A rank above 0: builds the model rank 0 describes and evaluates what rank 0 hands out.
+void serve(const calibrate::MpiSession& session, int jobs) {
   using namespace cordem::calibrate;
-  if (a.list_models) {
-    for (const auto& name : forward_model_names()) fmt::print("{}\n", name);
-    return;
+  const auto setup = unpack_strings(session.broadcast(""));
+  if (setup.empty() || setup[0] != "ok") return;  // rank 0 reports the problem
+  ModelContext context;
+  context.parameters_path = setup.at(2);
+  context.parameters_text = setup.at(3);
+  try {
+    const ForwardModelInfo model = make_forward_model(setup.at(1), context);
+    if (model.identity != setup.at(4))
+      throw std::runtime_error(fmt::format("model identity {} differs from rank 0's {} (a different cordem build?)",
+                                           model.identity, setup.at(4)));
+    serve_tasks(session, simulation_evaluator(model.evaluate), jobs);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "cordem calibrate: rank {} on {}: {}\n", session.rank(), session.host(), e.what());
+    session.abort(1);
   }
-  CampaignInputs inputs;
+}
+
+struct Prepared {
+  calibrate::CampaignInputs inputs;
+  calibrate::CampaignOptions options;
+  calibrate::ModelContext context;
+  calibrate::ForwardModelInfo model;
+};
+
+// Everything checked before any simulation: bad input stops every rank with nothing written.
+Prepared prepare(const CalibrateArgs& a, int jobs) {
+  using namespace cordem::calibrate;
+  Prepared p;
+  CampaignInputs& inputs = p.inputs;
   inputs.conditions_file = read_conditions_file(a.conditions);
   inputs.parameters_file = read_parameters_file(a.params);
   inputs.conditions = parse_conditions(inputs.conditions_file);
   validate_parameters(inputs.parameters_file);
 
-  CampaignOptions options;
+  CampaignOptions& options = p.options;
   options.method.method = a.method == "robust" ? Method::robust : Method::paper;
   options.method.cor = a.cor == "energetic" ? CorDefinition::energetic : CorDefinition::energetic_direct_work;
   options.method.repeats = a.repeats;
@@ -60,31 +88,57 @@ void run(const CalibrateArgs& a) {
   options.method.robust.tolerance = a.tolerance;
   options.method.robust.max_evaluations = a.max_evaluations;
   options.seed = a.seed;
-  options.jobs = a.jobs;
+  options.jobs = jobs;
   options.out_dir = a.out;
   static const std::map<std::string, ProgressMode> kProgress{
       {"auto", ProgressMode::automatic}, {"bar", ProgressMode::bar}, {"lines", ProgressMode::lines}, {"none", ProgressMode::none}};
   options.progress = kProgress.at(a.progress);
 
-  ModelContext context;
-  context.parameters_path = inputs.parameters_file.path;
-  context.parameters_text = inputs.parameters_file.content;
-  const ForwardModelInfo model = make_forward_model(a.model, context);
+  p.context.parameters_path = inputs.parameters_file.path;
+  p.context.parameters_text = inputs.parameters_file.content;
+  p.model = make_forward_model(a.model, p.context);
   if (a.model.rfind("synthetic-", 0) == 0)
     fmt::print(stderr, "calibrate: forward model {} is synthetic (for testing): these results calibrate nothing\n",
-               model.identity);
+               p.model.identity);
+  return p;
+}
 
-  const CampaignRun result = run_campaign(inputs, options, model);
+void run(const CalibrateArgs& a) {
+  using namespace cordem::calibrate;
+  if (a.list_models) {
+    for (const auto& name : forward_model_names()) fmt::print("{}\n", name);
+    return;
+  }
+  const MpiSession session("calibrate");
+  const int jobs = a.jobs_given ? a.jobs : session.default_jobs();
+  if (session.rank() > 0) return serve(session, jobs);
+  std::optional<Prepared> prepared;
+  try {
+    prepared = prepare(a, jobs);
+  } catch (...) {
+    session.broadcast(pack_strings({"error"}));
+    throw;
+  }
+  const Prepared& p = *prepared;
+  session.broadcast(pack_strings({"ok", a.model, p.context.parameters_path, p.context.parameters_text, p.model.identity}));
+
+  const CampaignRun result = run_campaign(p.inputs, p.options, p.model, &session);
   for (const auto& r : result.results) {
     const auto& c = r.condition;
     std::string value = std::isfinite(r.value) ? fmt::format("e = {:.4f}", r.value) : std::string("no value");
     if (std::isfinite(r.ci.low))
-      value += fmt::format(" ({:.0f}% CI {:.4f} - {:.4f})", 100 * options.method.confidence, r.ci.low, r.ci.high);
+      value += fmt::format(" ({:.0f}% CI {:.4f} - {:.4f})", 100 * p.options.method.confidence, r.ci.low, r.ci.high);
     fmt::print("{:>5} deg {:>4} m/s  e_K {:.3f}  {:<22} {}\n", c.impact_angle_deg, c.impact_velocity_m_s,
                c.kinematic_cor_mean, to_string(r.status), value);
   }
-  fmt::print("{} simulations ({} run now, {} from the journal); results in {}\n", result.simulations,
-             result.simulations_run, result.simulations_from_journal, options.out_dir.string());
+  std::string where;
+  if (session.size() > 1) {
+    where = " over " + std::to_string(session.size()) + " ranks (";
+    for (const auto& w : result.ranks) where += fmt::format("{}{}", w.rank ? ", " : "", w.simulations_run);
+    where += " run by each)";
+  }
+  fmt::print("{} simulations ({} run now{}, {} from the journal); results in {}\n", result.simulations,
+             result.simulations_run, where, result.simulations_from_journal, p.options.out_dir.string());
 }
 
 const RegisterCommand kRegister([](CLI::App& app) {
@@ -107,9 +161,11 @@ const RegisterCommand kRegister([](CLI::App& app) {
   cmd->add_option("--repeats", args->repeats, "Simulations per input COR (common random numbers)")
       ->check(CLI::Range(1, 10000))
       ->capture_default_str();
-  cmd->add_option("--jobs", args->jobs, "Simulations run in parallel; results do not depend on it")
-      ->check(CLI::Range(1, 4096))
-      ->capture_default_str();
+  CLI::Option* jobs = cmd->add_option("--jobs", args->jobs,
+                                      "Simulations run in parallel (per MPI rank; default: the cores, shared among "
+                                      "the ranks of a node); results do not depend on it")
+                           ->check(CLI::Range(1, 4096))
+                           ->capture_default_str();
   cmd->add_option("--out", args->out, "Output folder (also holds the journal a restart resumes from)")
       ->capture_default_str();
   cmd->add_option("--golden-iterations", args->golden_iterations, "Golden-section iterations (paper method)")
@@ -138,7 +194,10 @@ const RegisterCommand kRegister([](CLI::App& app) {
   // For tests and development only (docs/calibration.md): a synthetic model calibrates nothing.
   cmd->add_option("--model", args->model, "Forward model: dem, or synthetic-* for testing")->group("");
   cmd->add_flag("--list-models", args->list_models, "Print the registered forward models and exit")->group("");
-  cmd->callback([args] { run(*args); });
+  cmd->callback([args, jobs] {
+    args->jobs_given = jobs->count() > 0;
+    run(*args);
+  });
 });
 
 }  // namespace
