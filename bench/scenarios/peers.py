@@ -10,6 +10,7 @@ import argparse
 import csv
 import datetime
 import json
+import math
 import os
 import platform
 import re
@@ -27,7 +28,8 @@ ROOT = os.path.dirname(os.path.dirname(HERE))
 
 # Timed steps per case, chosen so that a full run (3 repeats of every code) stays near 10 minutes on a
 # 2-core machine; the collisions run long past separation, which is where a fast-forward pays.
-STEPS = {"spheres": 200000, "clumps": 100000, "bulk10k": 500, "bulk50k": 200, "touch10k": 100}
+STEPS = {"spheres": 200000, "clumps": 100000, "bulk10k": 500, "bulk50k": 200, "touch10k": 100,
+         "rig": 240000}  # rig, LIGGGHTS only (cordem's is `cordem collide`, 2.2e5 steps): its grains arrive ~10 ms later
 PHYSICS_STEPS = {"spheres": 500, "clumps": 2000}
 # Yade's bulk step costs about 10x LIGGGHTS'; it runs a quarter of the steps. The spheres fall 0.2 um in
 # 200 steps, so the per-particle-step cost does not depend on how many steps are timed.
@@ -64,6 +66,7 @@ class Runner:
         self.scale = args.scale
         self.cases = json.load(open(os.path.join(self.work, "cases.json")))
         self.ff_sets = None
+        self.last_rig = None
         self.env = dict(os.environ, OMP_NUM_THREADS="1")
         if os.geteuid() == 0:  # Open MPI refuses root unless told
             self.env.update(OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
@@ -129,12 +132,19 @@ class Runner:
         return r
 
     def run_rig(self):
-        cmd = [self.cordem, "collide", "--angle", str(RIG["angle"]), "--velocity", str(RIG["velocity"]), "--mode", "rig",
-               "--a", repr(RIG["a_mm"]), "--beta", repr(RIG["beta_deg"]), "--json"]
+        cmd = rig_command(self.cordem) + ["--json"]
         text, wall, rss = timed(cmd, env=self.env)
         j = json.loads(text[text.index("{"):text.rindex("}") + 1])
-        return {"run_s": wall, "steps": j.get("run", {}).get("steps"), "sim_s": None, "rss_kb": rss,
-                "cor": j.get("cor", {}).get("energetic")}
+        self.last_rig = j
+        run = j.get("run", {})
+        # run_s: the simulation as collide times it; process_s: the whole command, what a user waits for.
+        return {"run_s": run.get("wall_s", wall), "process_s": wall, "steps": run.get("steps"),
+                "sim_s": run.get("simulated_s"), "rss_kb": rss}
+
+
+def rig_command(cordem):
+    return [cordem, "collide", "--angle", str(RIG["angle"]), "--velocity", str(RIG["velocity"]), "--mode", "rig",
+            "--cor", str(scenes.RESTITUTION), "--a", repr(RIG["a_mm"]), "--beta", repr(RIG["beta_deg"])]
 
 
 def variants(runner, case):
@@ -162,10 +172,11 @@ def variants(runner, case):
         out.append(("yade", "threads1", 1, lambda: runner.run_yade(case, 1)))
     elif case == "rig":
         out.append(("cordem", "rig_given_a_beta", 1, runner.run_rig))
+        out.append(("liggghts", "serial", 1, lambda: runner.run_liggghts(case, 1)))
     return out
 
 
-def physics(runner, friction=scenes.FRICTION):
+def physics(runner, cases, friction=scenes.FRICTION):
     """COR and contact duration of the two collision scenes, from each code's own output."""
     rows = []
 
@@ -181,7 +192,7 @@ def physics(runner, friction=scenes.FRICTION):
                      "contact_duration_s": c["contact"]["duration_s"],
                      "peak_normal_force_N": c["contact"]["peak_normal_force_N"], "max_pairs": c["contact"]["max_pairs"]})
 
-    for case in ("spheres", "clumps"):
+    for case in [c for c in ("spheres", "clumps") if c in cases]:
         steps = PHYSICS_STEPS[case]
         scene = scenes.cordem_scene(runner.work, case, runner.cases[case], steps, physics=True)
         cordem_variants = [("default", [])]
@@ -207,6 +218,40 @@ def physics(runner, friction=scenes.FRICTION):
                      "cor_kinematic_centroid": y["cor_kinematic_centroid"], "contact_duration_s": y["contact_duration_s"],
                      "note": f"member mass {y['member_mass_kg']:.4g} kg in Yade's damping, clump {y['clump_mass_kg']:.4g} kg"
                      if y.get("member_mass_kg") else ""})
+    if "rig" in cases:
+        rows += rig_physics(runner)
+    return rows
+
+
+def rig_physics(runner):
+    """Impact (speed, angle below the horizontal) and the horizontal velocity after the collision, grain 1."""
+    rows = []
+    j = runner.last_rig or json.loads(subprocess.run(rig_command(runner.cordem) + ["--json"], check=True,
+                                                     stdout=subprocess.PIPE, text=True).stdout)
+    rows.append({"case": "rig", "code": "cordem", "variant": "default", "impact_speed_m_s": j["impact"]["velocity_m_s"],
+                 "impact_angle_deg": j["impact"]["angle_deg"], "vx_after_m_s": j["post"]["grain1"]["v"][0],
+                 "cor_energetic": j["cor"]["energetic"], "contact_duration_s": j["contact"]["duration_s"]})
+    subprocess.run(["liggghts", "-in", "in.rig_physics", "-log", "none", "-echo", "none"], cwd=runner.work, check=True,
+                   stdout=subprocess.DEVNULL, env=runner.env)
+    samples = []
+    for block in open(os.path.join(runner.work, "rig_bodies.dump")).read().split("ITEM: TIMESTEP")[1:]:
+        lines = block.splitlines()
+        step = int(lines[1])
+        body = {int(float(l.split()[0])): [float(v) for v in l.split()[1:]] for l in lines[lines.index(
+            next(l for l in lines if l.startswith("ITEM: ENTRIES"))) + 1:] if l.strip()}
+        if 1 in body:
+            samples.append((step, body[1]))
+    # The grains touch where grain 1's horizontal velocity first drops by more than 5 %: impact = the sample before.
+    k = next((i for i in range(1, len(samples)) if samples[i][1][3] < 0.95 * samples[i - 1][1][3]
+              and samples[i - 1][1][3] > 0.1), None)
+    row = {"case": "rig", "code": "liggghts", "variant": "default"}
+    if k is None:
+        row["note"] = "no grain-grain collision seen in the LIGGGHTS rig run"
+    else:
+        vx, vz = samples[k - 1][1][3], samples[k - 1][1][5]
+        row.update(impact_speed_m_s=math.hypot(vx, samples[k - 1][1][4], vz), impact_angle_deg=math.degrees(math.atan2(-vz, vx)),
+                   vx_after_m_s=samples[-1][1][3], note=f"impact at t = {samples[k - 1][0] * runner.cases['rig']['time_step']:.4f} s")
+    rows.append(row)
     return rows
 
 
@@ -262,15 +307,26 @@ def main():
     args = ap.parse_args()
 
     os.makedirs(args.work, exist_ok=True)
-    cases = scenes.make_states(args.work, os.path.join(ROOT, "data", "grain", "wedge_maize_42.csv"))
+    cases = scenes.make_states(args.work, os.path.join(ROOT, "data", "grain", "wedge_maize_42.csv"), RIG)
     json.dump(cases, open(os.path.join(args.work, "cases.json"), "w"), indent=1)
+    offsets = {}
+    for case, info in cases.items():
+        if "domain" in info:  # LIGGGHTS clumps: measure the insertion offset once (scenes.py, INSERT_SEED)
+            probe = scenes.liggghts_probe(args.work, case, info)
+            subprocess.run(["liggghts", "-in", os.path.basename(probe), "-log", "none", "-echo", "none"], cwd=args.work,
+                           check=True, stdout=subprocess.DEVNULL)
+            offsets[case] = scenes.read_probe(args.work, case)
+    json.dump(offsets, open(os.path.join(args.work, scenes.OFFSET_FILE), "w"))
     for case, info in cases.items():
         steps = max(10, int(STEPS[case] * args.scale))
-        scenes.cordem_scene(args.work, case, info, steps)
+        if case != "rig":  # cordem's rig is `cordem collide`
+            scenes.cordem_scene(args.work, case, info, steps)
         scenes.liggghts_input(args.work, case, info, steps)
         if case in PHYSICS_STEPS:
             scenes.cordem_scene(args.work, case, info, PHYSICS_STEPS[case], physics=True)
             scenes.liggghts_input(args.work, case, info, PHYSICS_STEPS[case], physics=True)
+        if case == "rig":
+            scenes.liggghts_input(args.work, case, info, steps, physics=True)
     runner = Runner(args)
     ff = runner.detect_fast_forward(args.fast_forward_key)
     print(f"fast-forward switch {args.fast_forward_key}: {'found' if ff else 'not in this cordem; one cordem setting timed'}")
@@ -298,6 +354,8 @@ def main():
     summary = []
     for case, (code, variant, threads, _) in plan:
         mine = [r for r in runs if (r["case"], r["code"], r["variant"]) == (case, code, variant)]
+        if not mine:
+            continue
         s = {"date": date, "machine": machine, "revision": args.revision, "case": case, "code": code, "variant": variant, "threads": threads,
              "repeats": len(mine), "median_run_s": statistics.median(r["run_s"] for r in mine),
              "median_rss_kb": statistics.median(r["rss_kb"] for r in mine) if mine[0]["rss_kb"] else None,
@@ -317,7 +375,8 @@ def main():
     os.makedirs(args.results, exist_ok=True)
     stem = os.path.join(args.results, f"peers_{date}")
     run_cols = ["date", "machine", "revision", "case", "code", "variant", "threads", "repeat", "steps", "sim_s", "run_s",
-                "ns_per_step", "ns_per_particle_step", "wall_per_simulated_s", "rss_kb", "contacts", "load1_before"]
+                "ns_per_step", "ns_per_particle_step", "wall_per_simulated_s", "process_s", "rss_kb", "contacts",
+                "load1_before"]
     write_csv(stem + "_runs.csv", runs, run_cols)
     sum_cols = ["date", "machine", "revision", "case", "code", "variant", "threads", "repeats", "steps", "median_run_s", "ns_per_step",
                 "ns_per_particle_step", "wall_per_simulated_s", "ratio_vs_liggghts", "ratio_vs_yade", "median_rss_kb",
@@ -344,21 +403,19 @@ def main():
             bs, bc = r.get("bytes_per_sphere"), r.get("bytes_per_contact")
             print(f"{r['code']:8s} {bs if bs is None else format(bs, '9.0f')!s:>9} {bc if bc is None else format(bc, '9.0f')!s:>9}")
 
-    if not args.no_physics and ("spheres" in selected or "clumps" in selected):
-        rows = physics(runner)
+    if not args.no_physics and {"spheres", "clumps", "rig"} & set(selected):
+        rows = physics(runner, selected)
         for r in rows:
             r.update(date=date, machine=machine, revision=args.revision)
         phys_cols = ["date", "machine", "revision", "case", "code", "variant", "cor_kinematic_centroid", "cor_energetic",
-                     "cor_energetic_direct_work", "contact_duration_s", "peak_normal_force_N", "max_pairs", "note"]
+                     "cor_energetic_direct_work", "contact_duration_s", "peak_normal_force_N", "max_pairs",
+                     "impact_speed_m_s", "impact_angle_deg", "vx_after_m_s", "note"]
         write_csv(stem + "_physics.csv", rows, phys_cols)
-        print(f"\n{'case':8s} {'code':8s} {'variant':28s} {'COR kin.':>9s} {'COR e_E':>8s} {'contact us':>10s}")
+        print()
         for r in rows:
-            kin = r.get("cor_kinematic_centroid")
-            ee = r.get("cor_energetic")
-            dur = r.get("contact_duration_s")
-            print(f"{r['case']:8s} {r['code']:8s} {r['variant']:28s} {kin if kin is None else format(kin, '9.4f')!s:>9} "
-                  f"{ee if ee is None else format(ee, '8.4f')!s:>8} {dur if dur is None else format(dur * 1e6, '10.1f')!s:>10}"
-                  f" {r.get('note', '')}")
+            values = " ".join(f"{k}={format(r[k], '.4g') if isinstance(r[k], float) else r[k]}" for k in phys_cols[6:]
+                              if r.get(k) not in (None, ""))
+            print(f"{r['case']:8s} {r['code']:8s} {r['variant']:28s} {values}")
     print(f"\nwrote {stem}_*.csv")
 
 
