@@ -248,9 +248,12 @@ def rig_physics(runner):
     if k is None:
         row["note"] = "no grain-grain collision seen in the LIGGGHTS rig run"
     else:
+        dt = runner.cases["rig"]["time_step"]
         vx, vz = samples[k - 1][1][3], samples[k - 1][1][5]
+        # cordem's post-collision velocity is the camera's, 0.5-2.5 ms after separation: take 1.5 ms after impact.
+        after = next((v for step, v in samples[k:] if (step - samples[k - 1][0]) * dt >= 1.5e-3), samples[-1][1])
         row.update(impact_speed_m_s=math.hypot(vx, samples[k - 1][1][4], vz), impact_angle_deg=math.degrees(math.atan2(-vz, vx)),
-                   vx_after_m_s=samples[-1][1][3], note=f"impact at t = {samples[k - 1][0] * runner.cases['rig']['time_step']:.4f} s")
+                   vx_after_m_s=after[3], note=f"impact at t = {samples[k - 1][0] * dt:.4f} s")
     rows.append(row)
     return rows
 

@@ -24,5 +24,5 @@ if ((${#missing[@]})); then
   DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends "${missing[@]}"
 fi
 revision=$(git describe --always --dirty 2>/dev/null || echo unknown)
-echo "cordem $revision, $(liggghts -h 2>/dev/null | grep -m1 -o 'LIGGGHTS-PUBLIC [0-9.]*'), $(yade --version 2>/dev/null | grep -m1 -o 'Yade version: .*'); $(nproc) cores; $(uptime)"
+echo "cordem $revision, $(liggghts -log none -h 2>/dev/null | grep -m1 -o 'LIGGGHTS-PUBLIC [0-9.]*'), $(yade --version 2>/dev/null | grep -m1 -o 'Yade version: .*'); $(nproc) cores; $(uptime)"
 exec python3 bench/scenarios/peers.py --cordem "$cordem" --revision "$revision" "$@"

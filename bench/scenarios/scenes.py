@@ -172,11 +172,21 @@ def dot(a, b):
 
 
 def quat_from_matrix(m):
-    w = math.sqrt(max(0.0, 1.0 + m[0][0] + m[1][1] + m[2][2])) / 2.0
-    x = math.copysign(math.sqrt(max(0.0, 1.0 + m[0][0] - m[1][1] - m[2][2])) / 2.0, m[2][1] - m[1][2])
-    y = math.copysign(math.sqrt(max(0.0, 1.0 - m[0][0] + m[1][1] - m[2][2])) / 2.0, m[0][2] - m[2][0])
-    z = math.copysign(math.sqrt(max(0.0, 1.0 - m[0][0] - m[1][1] + m[2][2])) / 2.0, m[1][0] - m[0][1])
-    return (w, x, y, z)
+    """(w, x, y, z) of a rotation matrix, from its largest component (stable near 180 deg turns)."""
+    t = m[0][0] + m[1][1] + m[2][2]
+    if t > max(m[0][0], m[1][1], m[2][2]):
+        w = math.sqrt(1.0 + t) / 2.0
+        q = (w, (m[2][1] - m[1][2]) / (4 * w), (m[0][2] - m[2][0]) / (4 * w), (m[1][0] - m[0][1]) / (4 * w))
+    else:
+        i = max(range(3), key=lambda k: m[k][k])
+        j, k = (i + 1) % 3, (i + 2) % 3
+        r = math.sqrt(1.0 + m[i][i] - m[j][j] - m[k][k]) / 2.0
+        v = [0.0, 0.0, 0.0]
+        v[i] = r
+        v[j] = (m[j][i] + m[i][j]) / (4 * r)
+        v[k] = (m[k][i] + m[i][k]) / (4 * r)
+        q = ((m[k][j] - m[j][k]) / (4 * r), *v)
+    return q if q[0] >= 0 else tuple(-c for c in q)
 
 
 def template_reflection(spheres):
