@@ -7,6 +7,7 @@ add_executable(cordem
   cmd_track.cpp cmd_verify.cpp cmd_report.cpp
   cmd_simulate.cpp
   cmd_collide.cpp
+  cmd_sweep.cpp
   dem_model.cpp
 )
 target_link_libraries(cordem PRIVATE cordem_core CLI11::CLI11 fmt::fmt)
