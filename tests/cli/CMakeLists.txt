@@ -19,6 +19,11 @@ cordem_test_binary(cordem_cli_analyze_tests
   DEPS cordem_analysis nlohmann_json::nlohmann_json
   LABELS cli)
 add_dependencies(cordem_cli_analyze_tests cordem)
+cordem_test_binary(cordem_cli_sweep_tests
+  SOURCES sweep_test.cpp
+  DEPS cordem_core nlohmann_json::nlohmann_json fmt::fmt
+  LABELS cli)
+add_dependencies(cordem_cli_sweep_tests cordem)
 if(CORDEM_HAVE_MPI)
   # Runs mpirun with 1 to 3 ranks (docs/cluster.md); only where the farm is built.
   cordem_test_binary(cordem_cli_mpi_tests

@@ -1,0 +1,159 @@
+// SPDX-License-Identifier: MIT
+// SPDX-FileCopyrightText: cordem developers
+// `cordem sweep`: the example's table has one row per point and repeat and agrees with single
+// `cordem collide` runs; scene sweeps; resume; bad specs exit 2 naming file, line and key.
+#include "support/run_command.hpp"
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <sstream>
+
+namespace cordem::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Table {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  std::size_t column(const std::string& name) const {
+    const auto it = std::find(header.begin(), header.end(), name);
+    EXPECT_NE(it, header.end()) << name;
+    return static_cast<std::size_t>(it - header.begin());
+  }
+  double number(std::size_t row, const std::string& name) const { return std::stod(rows[row][column(name)]); }
+};
+
+Table read_table(const fs::path& p) {
+  Table t;
+  std::istringstream in(slurp(p));
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> fields;
+    std::stringstream ss(line);
+    for (std::string f; std::getline(ss, f, ',');) fields.push_back(f);
+    if (t.header.empty()) t.header = fields;
+    else t.rows.push_back(fields);
+  }
+  return t;
+}
+
+fs::path write(const fs::path& p, const std::string& text) {
+  std::ofstream(p, std::ios::binary) << text;
+  return p;
+}
+
+const fs::path kExample = source_dir() / "examples/sweep/angle_cor.toml";
+
+TEST(SweepCli, ExampleTableHasOneRowPerGridPointAndRepeatInGridOrder) {
+  const auto dir = scratch_dir("SweepCli.Example");
+  const auto r = run_cordem("sweep " + kExample.string() + " --progress none --jobs 2 --out " + (dir / "out").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Table t = read_table(dir / "out" / "sweep.csv");
+  const std::vector<double> angles{30, 45, 60}, cors{0.3, 0.5, 0.7};
+  const int repeats = 3;
+  ASSERT_EQ(t.rows.size(), angles.size() * cors.size() * repeats);
+  for (std::size_t i = 0; i < t.rows.size(); ++i) {
+    const std::size_t point = i / repeats;
+    EXPECT_EQ(t.number(i, "point"), static_cast<double>(point));
+    EXPECT_EQ(t.number(i, "repeat"), static_cast<double>(i % repeats));
+    EXPECT_EQ(t.number(i, "seed"), static_cast<double>(1 + i % repeats));
+    EXPECT_EQ(t.number(i, "angle"), angles[point / cors.size()]);  // the first grid key varies slowest
+    EXPECT_EQ(t.number(i, "cor"), cors[point % cors.size()]);
+    ASSERT_EQ(t.rows[i].size(), t.header.size()) << "row " << i;
+    // The impulse-form e_E is empty (not available) where the analyser cannot split the impulse.
+    for (const char* c : {"energetic_direct_work", "kinematic", "kinetic", "v1x", "w2y", "steps"}) {
+      EXPECT_TRUE(std::isfinite(t.number(i, c))) << c << " row " << i;
+    }
+  }
+}
+
+// cordem collide runs the same collision test on its own path (run_collision_test, no cached
+// approach), repeats seeded seed, seed + 1, ...: its mean and sd over the repeats must be the
+// sweep's over the point's rows.
+TEST(SweepCli, RowsAgreeWithCollideRunsOfTheSamePoints) {
+  const auto dir = scratch_dir("SweepCli.AgreesWithCollide");
+  const auto r = run_cordem("sweep " + kExample.string() + " --progress none --out " + (dir / "out").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Table t = read_table(dir / "out" / "sweep.csv");
+  for (const std::size_t point : {std::size_t{1}, std::size_t{8}}) {
+    const double angle = t.number(point * 3, "angle"), cor = t.number(point * 3, "cor");
+    const auto c = run_cordem(
+        fmt::format("collide --mode direct --velocity 0.9 --repeats 3 --seed 1 --json --angle {} --cor {}", angle, cor));
+    ASSERT_EQ(c.exit_code, 0) << c.err;
+    const auto j = nlohmann::json::parse(c.out);
+    for (const char* name : {"energetic", "energetic_direct_work", "kinematic", "kinetic"}) {
+      std::vector<double> v;
+      for (int rep = 0; rep < 3; ++rep) v.push_back(t.number(point * 3 + static_cast<std::size_t>(rep), name));
+      const double mean = (v[0] + v[1] + v[2]) / 3;
+      double ss = 0;
+      for (double x : v) ss += (x - mean) * (x - mean);
+      EXPECT_NEAR(mean, j["cor"][name]["mean"].get<double>(), 1e-12) << name << " at point " << point;
+      EXPECT_NEAR(std::sqrt(ss / 2), j["cor"][name]["sd"].get<double>(), 1e-12) << name << " at point " << point;
+    }
+    const double v1x = (t.number(point * 3, "v1x") + t.number(point * 3 + 1, "v1x") + t.number(point * 3 + 2, "v1x")) / 3;
+    EXPECT_NEAR(v1x, j["post"]["grain1"]["v"]["mean"][0].get<double>(), 1e-12);
+  }
+}
+
+TEST(SweepCli, SecondRunTakesEveryRowFromTheJournalAndWritesTheSameTable) {
+  const auto dir = scratch_dir("SweepCli.Resume");
+  const std::string args = "sweep " + kExample.string() + " --progress none --out " + (dir / "out").string();
+  ASSERT_EQ(run_cordem(args).exit_code, 0);
+  const std::string first = slurp(dir / "out" / "sweep.csv");
+  const auto again = run_cordem(args);
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_NE(again.out.find("run by rank: 0;"), std::string::npos) << again.out;
+  EXPECT_EQ(slurp(dir / "out" / "sweep.csv"), first);
+}
+
+// A scene's end time and step count follow from its duration and time step: a sweep over the
+// duration must report exactly those, in the listed order.
+TEST(SweepCli, SceneSweepCollectsSummaryValuesPerPoint) {
+  const auto dir = scratch_dir("SweepCli.Scene");
+  const auto spec = write(dir / "spec.toml", "[sweep]\ntarget = \"scene\"\n[scene]\nfile = \"" +
+                                                 (source_dir() / "examples/sphere_on_plane.toml").string() +
+                                                 "\"\ncollect = [\"end_time\", \"steps\"]\n"
+                                                 "[[points]]\n\"simulation.duration\" = 0.004\n"
+                                                 "[[points]]\n\"simulation.duration\" = 0.002\n");
+  const auto r = run_cordem("sweep " + spec.string() + " --progress none --out " + (dir / "out").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Table t = read_table(dir / "out" / "sweep.csv");
+  ASSERT_EQ(t.rows.size(), 2u);
+  const double dt = 2e-6;  // examples/sphere_on_plane.toml
+  for (std::size_t i = 0; i < 2; ++i) {
+    const double duration = t.number(i, "simulation.duration");
+    EXPECT_EQ(duration, i == 0 ? 0.004 : 0.002);
+    EXPECT_NEAR(t.number(i, "end_time"), duration, dt / 2);
+    EXPECT_EQ(t.number(i, "steps"), std::round(duration / dt));
+  }
+}
+
+TEST(SweepCli, BadSpecsExitTwoNamingFileLineAndKey) {
+  const auto dir = scratch_dir("SweepCli.Bad");
+  const std::string head = "[sweep]\ntarget = \"collide\"\n[collide]\nmode = \"direct\"\nvelocity = 0.9\n";
+  const auto expect_error = [&](const std::string& name, const std::string& text, const std::string& message) {
+    const auto spec = write(dir / (name + ".toml"), text);
+    const auto r = run_cordem("sweep " + spec.string() + " --progress none --out " + (dir / name).string());
+    EXPECT_EQ(r.exit_code, 2) << name << ": " << r.err;
+    EXPECT_NE(r.err.find(spec.string() + message), std::string::npos) << name << ": " << r.err;
+    EXPECT_FALSE(fs::exists(dir / name / "sweep.csv")) << name;
+  };
+  expect_error("unknown", head + "[grid]\nangle = [30]\ncor = [0.5]\nspin = [1]\n",
+               ":9: grid.spin: not a collision-test parameter");
+  expect_error("range", head + "[grid]\nangle = [30, 95]\ncor = [0.5]\n", ":7: grid.angle: 95 is outside (0, 90)");
+  expect_error("cor", head + "[[points]]\nangle = 30\ncor = 1.5\n", ":8: points[0].cor: 1.5 is outside (0, 1]");
+  expect_error("both", head + "[grid]\nangle = [30]\ncor = [0.5]\n[[points]]\nangle = 30\ncor = 0.5\n",
+               ": grid: give exactly one of [grid] and [[points]]");
+  expect_error("missing", head + "[grid]\nangle = [30]\n", ": collide.cor: required");
+  expect_error("steps", head + "[grid]\nangle = [30]\ncor = { from = 0.3, to = 0.7, steps = 1 }\n",
+               ":8: grid.cor.steps: a range needs at least 2 steps");
+  expect_error("twice", head + "[grid]\nvelocity = [1]\nangle = [30]\ncor = [0.5]\n", ":5: collide.velocity: also swept");
+}
+
+}  // namespace
+}  // namespace cordem::testing
