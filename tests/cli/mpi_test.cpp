@@ -164,5 +164,17 @@ TEST(MpiCalibrate, KilledDistributedRunResumesWithOtherRanksToTheSameBytes) {
   EXPECT_EQ(journal_entries(out), total);
 }
 
+TEST(MpiSweep, ExampleUnderTwoRanksWritesTheSingleProcessTable) {
+  const auto dir = scratch_dir("MpiSweep.Example");
+  const std::string spec = (source_dir() / "examples/sweep/angle_cor.toml").string();
+  const auto single = run_cordem("sweep " + spec + " --progress none --jobs 1 --out " + (dir / "single").string());
+  ASSERT_EQ(single.exit_code, 0) << single.err;
+  const auto two = run_shell(mpirun(2) + " " + cordem_binary().string() + " sweep " + spec +
+                             " --progress none --jobs 1 --out " + (dir / "np2").string());
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  EXPECT_EQ(slurp(dir / "single" / "sweep.csv"), slurp(dir / "np2" / "sweep.csv"));
+  EXPECT_NE(two.out.find("27 rows (9 points x 3 repeats)"), std::string::npos) << two.out;
+}
+
 }  // namespace
 }  // namespace cordem::testing
