@@ -131,8 +131,12 @@ class Runner:
         r.update(rss_kb=rss, sim_s=steps * self.cases[case]["time_step"])
         return r
 
-    def run_rig(self):
-        cmd = rig_command(self.cordem) + ["--json"]
+    def collide_has_fast_forward_switch(self):
+        p = subprocess.run([self.cordem, "collide", "--help"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        return "--no-fast-forward" in p.stdout
+
+    def run_rig(self, extra=()):
+        cmd = rig_command(self.cordem) + ["--json", *extra]
         text, wall, rss = timed(cmd, env=self.env)
         j = json.loads(text[text.index("{"):text.rindex("}") + 1])
         self.last_rig = j
@@ -171,7 +175,11 @@ def variants(runner, case):
         out.append(("liggghts", "serial", 1, lambda: runner.run_liggghts(case, 1)))
         out.append(("yade", "threads1", 1, lambda: runner.run_yade(case, 1)))
     elif case == "rig":
-        out.append(("cordem", "rig_given_a_beta", 1, runner.run_rig))
+        if runner.collide_has_fast_forward_switch():
+            out.append(("cordem", "fast_forward_off", 1, lambda: runner.run_rig(["--no-fast-forward"])))
+            out.append(("cordem", "fast_forward_on", 1, runner.run_rig))
+        else:
+            out.append(("cordem", "rig_given_a_beta", 1, runner.run_rig))
         out.append(("liggghts", "serial", 1, lambda: runner.run_liggghts(case, 1)))
     return out
 
