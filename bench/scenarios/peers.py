@@ -3,7 +3,7 @@
 """Side-by-side scenario benchmarks: cordem, LIGGGHTS and Yade on the same scenes (bench/scenarios/README.md).
 
 Writes the shared states and every code's input (scenes.py), runs each code --repeats times in turn,
-and writes bench/results/<machine>/peers_<date>_{runs,summary,physics}.csv. The physics of each collision
+and writes bench/results/<machine>/peers_<date>_{runs,summary,physics,memory}.csv. The physics of each collision
 scene (COR, contact duration) comes from one extra run per code with output every step.
 """
 import argparse
@@ -67,6 +67,7 @@ class Runner:
         self.cases = json.load(open(os.path.join(self.work, "cases.json")))
         self.ff_sets = None
         self.last_rig = None
+        # Each code gets its thread count explicitly; nothing else (OpenMP defaults, BLAS) may spread.
         self.env = dict(os.environ, OMP_NUM_THREADS="1")
         if os.geteuid() == 0:  # Open MPI refuses root unless told
             self.env.update(OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
@@ -85,7 +86,7 @@ class Runner:
         self.ff_sets = ([f"{key}=false"], [f"{key}=true"]) if p.returncode == 0 else None
         return self.ff_sets
 
-    # -- one timed run per call: returns a dict with run_s, steps, rss_kb, extra
+    # One timed run per call; each returns run_s (the stepping only), steps, sim_s and rss_kb.
 
     def run_cordem(self, case, threads, sets):
         steps = self.steps(case)

@@ -11,20 +11,27 @@ import math
 import os
 import random
 import shutil
+import tomllib
 
-# Maize of Wang et al. (2020), Table 2 (data/paper/parameters.toml), with e = 0.5 for every pair.
-DENSITY = 1164.0
-POISSON = 0.4
-SHEAR_MODULUS = 1.37e8
+# Materials of Wang et al. (2020), Table 2, from the project's one copy; e = 0.5 for every maize pair.
+with open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "data", "paper", "parameters.toml"),
+          "rb") as _f:
+    PAPER = tomllib.load(_f)
+_MAIZE = PAPER["materials"]["maize"]
+DENSITY = _MAIZE["density"]
+POISSON = _MAIZE["poisson_ratio"]
+SHEAR_MODULUS = _MAIZE["shear_modulus"]
 YOUNGS_MODULUS = 2.0 * SHEAR_MODULUS * (1.0 + POISSON)
 RESTITUTION = 0.5
-FRICTION = 0.372
-ROLLING_FRICTION = 0.0607
-STEEL_YOUNGS_MODULUS = 2.0 * 8.10e10 * (1.0 + 0.28)
-STEEL_POISSON = 0.28
-STEEL_RESTITUTION = 0.613
-STEEL_FRICTION = 0.549
-STEEL_ROLLING_FRICTION = 0.0311
+FRICTION = PAPER["interactions"]["maize_maize"]["static_friction"]
+ROLLING_FRICTION = PAPER["interactions"]["maize_maize"]["rolling_friction"]
+# The rig's plates and their pair with maize.
+_STEEL = PAPER["materials"]["galvanized_steel"]
+STEEL_YOUNGS_MODULUS = 2.0 * _STEEL["shear_modulus"] * (1.0 + _STEEL["poisson_ratio"])
+STEEL_POISSON = _STEEL["poisson_ratio"]
+STEEL_RESTITUTION = PAPER["interactions"]["maize_galvanized_steel"]["restitution"]
+STEEL_FRICTION = PAPER["interactions"]["maize_galvanized_steel"]["static_friction"]
+STEEL_ROLLING_FRICTION = PAPER["interactions"]["maize_galvanized_steel"]["rolling_friction"]
 STEP_FRACTION = 0.05  # of the Rayleigh step of the smallest sphere, for every case
 
 SPHERE_RADIUS = 0.004       # case 1
@@ -147,7 +154,7 @@ def make_states(work, template_csv, rig=None):
 # The paper's rig as `cordem collide --mode rig` builds it (docs/collision-test.md, src/scene/collision_test.cpp):
 # trestle width b, plate lower end to shaft c, plate thickness d, plate width; the paper's time step.
 RIG_B, RIG_C, RIG_D, RIG_PLATE_WIDTH = 0.130, 0.072, 0.012, 0.06
-RIG_TIME_STEP = 9.19e-7
+RIG_TIME_STEP = PAPER["simulation"]["time_step"]
 MIRROR = ((-1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
 
 
