@@ -33,6 +33,7 @@ struct CollideOptions {
   double a_mm = 0, b_mm = 130, c_mm = 72, d_mm = 12, beta_deg = 0;
   bool perturb_set = false;
   double post_window = 2e-3;
+  bool no_fast_forward = false;
 };
 
 // Scalars over repeats as {"mean", "sd"} (sample sd); a single run stays a plain value.
@@ -98,6 +99,7 @@ void run_collide(const CollideOptions& o) {
   config.rig.c = o.c_mm * 1e-3;
   config.rig.d = o.d_mm * 1e-3;
   config.post_window = o.post_window;
+  config.fast_forward = !o.no_fast_forward;
   for (const auto& [v, name] : {std::pair{o.b_mm, "--b"}, {o.c_mm, "--c"}, {o.d_mm, "--d"}})
     if (!(v > 0)) throw InputError(name, 0, "", "must be a positive length (mm)");
   const auto start = std::chrono::steady_clock::now();
@@ -194,6 +196,7 @@ const RegisterCommand reg{[](CLI::App& app) {
   cmd->add_option("--seed", o->seed, "Seed of the first repeat");
   cmd->add_option("--out", o->out, "Folder for collide.json and the first run's collision export (bodies.csv, contacts.csv)");
   cmd->add_flag("--json", o->json, "Print JSON");
+  cmd->add_flag("--no-fast-forward", o->no_fast_forward, "Detect contacts at every step of free flight too (same results, more steps)");
   cmd->add_option("--params", o->params, "Parameters TOML (default: the paper's, built in)");
   cmd->add_option("--template", o->template_csv, "Grain template CSV (x,y,z,r in metres) instead of the wedge grain");
   cmd->add_option("--a", o->a_mm, "Rig: start distance up the plate (mm); with --beta skips the rig search");

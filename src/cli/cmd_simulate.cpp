@@ -8,7 +8,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 
 namespace cordem::cli {
@@ -28,15 +30,18 @@ void run_simulate(const SimulateOptions& o) {
   scene::Recorder recorder(s, o.out);
   integrate::World& world = *s.world;
   if (!s.initial_checkpoint) recorder.after_step(world);
-  while (world.time() < s.duration - 0.5 * world.config().time_step) {
-    world.step();
+  const double dt = world.config().time_step;
+  while (world.time() < s.duration - 0.5 * dt) {
+    // Up to the next output event: a fast-forward never skips a sample, frame or checkpoint.
+    const double until = std::min(recorder.next_event_time(), s.duration);
+    world.advance(static_cast<std::uint64_t>(std::max(1.0, std::ceil((until - world.time()) / dt - 1e-9))));
     recorder.after_step(world);
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   recorder.finish(world, wall);
   if (!o.quiet)
-    std::printf("%s\n", fmt::format("simulated {:.6g} s in {} steps of {:.6g} s ({} samples, {:.3g} s wall) -> {}",
-                                    world.time(), world.steps(), world.config().time_step, recorder.samples(), wall,
+    std::printf("%s\n", fmt::format("simulated {:.6g} s in {} steps of {:.6g} s ({} taken, {} samples, {:.3g} s wall) -> {}",
+                                    world.time(), world.steps(), world.config().time_step, world.steps_taken(), recorder.samples(), wall,
                                     o.out).c_str());
 }
 

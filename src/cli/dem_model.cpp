@@ -2,7 +2,8 @@
 // SPDX-FileCopyrightText: cordem developers
 // Registers the DEM collision test as the calibration's default forward model ("dem"). The rig geometry is
 // solved once per condition and the approach (slide and flight, independent of the grain-grain COR) once per
-// condition and repeat; every input COR restarts from that state, which equals a full run bit for bit.
+// condition and repeat; every input COR restarts from that state, which equals a full run bit for bit
+// (reuse=0 runs every simulation in full instead).
 #include "calibrate/forward_model.hpp"
 #include "core/error.hpp"
 #include "scene/collision_test.hpp"
@@ -19,7 +20,8 @@ namespace {
 
 class DemModel {
  public:
-  DemModel(scene::CollisionTestConfig base) : base_(std::move(base)) {}
+  DemModel(scene::CollisionTestConfig base, bool reuse_approach)
+      : base_(std::move(base)), reuse_approach_(reuse_approach) {}
 
   calibrate::Evaluation evaluate(const calibrate::Condition& c, double input_cor, int repeat, std::uint64_t seed) {
     scene::CollisionTestConfig config = base_;
@@ -31,9 +33,15 @@ class DemModel {
     }
     config.perturb = true;
     config.seed = seed;
-    const scene::Approach& approach = approach_for(config, repeat);
-    config.input_cor = input_cor;
-    const scene::CollisionTestResult r = scene::run_collision(config, approach);
+    scene::CollisionTestResult r;
+    if (reuse_approach_) {
+      const scene::Approach& approach = approach_for(config, repeat);
+      config.input_cor = input_cor;
+      r = scene::run_collision(config, approach);
+    } else {
+      config.input_cor = input_cor;
+      r = scene::run_collision_unsplit(config);
+    }
     calibrate::Evaluation e;
     e.energetic = r.collision.cor.energetic;
     e.energetic_direct_work = r.collision.cor.energetic_direct_work;
@@ -73,6 +81,7 @@ class DemModel {
   }
 
   scene::CollisionTestConfig base_;
+  bool reuse_approach_ = true;
   std::mutex mutex_;
   std::map<std::pair<double, double>, std::shared_future<scene::RigGeometry>> rigs_;
   std::map<std::tuple<double, double, int, std::uint64_t>, std::shared_future<scene::Approach>> approaches_;
@@ -83,23 +92,31 @@ calibrate::ForwardModelInfo make_dem_model(const calibrate::ModelContext& ctx) {
   base.materials = scene::read_collision_materials(ctx.parameters_text, ctx.parameters_path);
   base.grain = scene::default_grain();
   std::string mode = "rig";
+  bool reuse = true;
   std::stringstream options(ctx.options);
   for (std::string item; std::getline(options, item, ',');) {
     if (item.empty()) continue;
     const auto eq = item.find('=');
     const std::string key = item.substr(0, eq), value = eq == std::string::npos ? "" : item.substr(eq + 1);
+    const auto flag = [&] {
+      if (value != "0" && value != "1") throw InputError("--model", 0, key, "expected 0 or 1, got '" + value + "'");
+      return value == "1";
+    };
     if (key == "mode" && (value == "rig" || value == "direct")) mode = value;
     else if (key == "b_mm") base.rig.b = std::stod(value) * 1e-3;
-    else throw InputError("--model", 0, key, "unknown dem option (known: mode=rig|direct, b_mm=...)");
+    else if (key == "reuse") reuse = flag();
+    else if (key == "fast_forward") base.fast_forward = flag();
+    else throw InputError("--model", 0, key, "unknown dem option (known: mode=rig|direct, b_mm=..., reuse=0|1, fast_forward=0|1)");
   }
   base.mode = mode == "rig" ? scene::CollisionMode::rig : scene::CollisionMode::direct;
-  auto model = std::make_shared<DemModel>(base);
+  auto model = std::make_shared<DemModel>(base, reuse);
   calibrate::ForwardModelInfo info;
   info.evaluate = [model](const calibrate::Condition& c, double e, int repeat, std::uint64_t seed) {
     return model->evaluate(c, e, repeat, seed);
   };
-  // Anything that changes results belongs in the identity (it keys the journal).
-  info.identity = fmt::format("dem-1;mode={};b={};grain={};dt={};sample={};post={};perturb={},{},{}", mode, base.rig.b,
+  // Anything that changes results belongs in the identity (it keys the journal); reuse does not (tested bit-identical).
+  info.identity = fmt::format("dem-2;mode={};ff={};b={};grain={};dt={};sample={};post={};perturb={},{},{}", mode,
+                              base.fast_forward ? 1 : 0, base.rig.b,
                               base.grain->name, base.materials.time_step, base.materials.sample_interval,
                               base.post_window, base.perturbation.position_sd, base.perturbation.yaw_sd_deg,
                               base.perturbation.tilt_sd_deg);

@@ -42,6 +42,8 @@ void box_contact(const Vec3& c, double r, const body::SolidBoxWall& b, std::vect
   const Vec3 local = b.orientation.conjugate() * (c - b.center);
   const Vec3 clamped = local.cwiseMax(-b.half_size).cwiseMin(b.half_size);
   if (clamped != local) {
+    // Most spheres are far from most boxes: reject in the box frame before going back to space.
+    if ((local - clamped).squaredNorm() >= r * r) return;
     push_closest_point_hit(c, r, b.center + b.orientation * clamped, Vec3::UnitZ(), 0, out);
     return;
   }

@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <tuple>
 
@@ -31,6 +32,7 @@ std::size_t World::add_body(body::TemplateId shape, body::MaterialId material, c
   const std::size_t i = bodies_.add(s, shape, material, materials_.at(material).density, position, velocity,
                                     orientation, angular_velocity, user_id);
   body_first_sphere_.push_back(static_cast<std::uint32_t>(sphere_center_.size()));
+  body_bound_.push_back(s.bounding_radius);
   for (std::size_t k = 0; k < s.radius.size(); ++k) {
     sphere_center_.push_back(position + bodies_.orientation[i] * s.local_center[k]);
     sphere_radius_.push_back(s.radius[k]);
@@ -50,8 +52,11 @@ double World::smallest_sphere_radius() const {
 
 void World::initialize() {
   const double max_r = sphere_radius_.empty() ? 0.0 : *std::max_element(sphere_radius_.begin(), sphere_radius_.end());
-  cell_size_ = config_.cell_size > 0.0 ? config_.cell_size : 2.0 * max_r;
-  if (cell_size_ < 2.0 * max_r) throw std::invalid_argument("cell size is smaller than the largest sphere diameter");
+  if (config_.cell_size > 0.0 && config_.cell_size < 2.0 * max_r)
+    throw std::invalid_argument("cell size is smaller than the largest sphere diameter");
+  // The broad phase works on bodies: a clump's bounding sphere must fit a cell as a single sphere does.
+  const double max_bound = body_bound_.empty() ? 0.0 : *std::max_element(body_bound_.begin(), body_bound_.end());
+  cell_size_ = std::max(config_.cell_size, 2.0 * max_bound);
   for (std::size_t w = 0; w < walls_.size(); ++w)
     if (const auto* mesh = std::get_if<body::MeshWall>(&walls_[w].geometry))
       wall_grids_[w] = std::make_unique<contact::TriangleGrid>(*mesh->mesh, std::max(cell_size_, 1e-9));
@@ -74,18 +79,45 @@ void World::update_spheres() {
   }
 }
 
-void World::find_contacts() {
-  next_contacts_.clear();
-  grid_.build(sphere_center_, cell_size_);
-  grid_.for_each_candidate_pair([&](std::uint32_t i, std::uint32_t j) {
-    const std::uint32_t bi = sphere_body_[i], bj = sphere_body_[j];
-    if (bi == bj || (bodies_.fixed[bi] && bodies_.fixed[bj])) return;
+void World::add_sphere_pairs(std::uint32_t bi, std::uint32_t bj) {
+  const auto push_if_touching = [&](std::uint32_t i, std::uint32_t j) {
     const double reach = sphere_radius_[i] + sphere_radius_[j];
     if ((sphere_center_[i] - sphere_center_[j]).squaredNorm() >= reach * reach) return;
     Contact c;
     c.sphere_a = std::min(i, j);
     c.sphere_b = std::max(i, j);
     next_contacts_.push_back(c);
+  };
+  const std::uint32_t fi = body_first_sphere_[bi], fj = body_first_sphere_[bj];
+  const auto ni = static_cast<std::uint32_t>(shapes_[bodies_.shape[bi]].radius.size());
+  const auto nj = static_cast<std::uint32_t>(shapes_[bodies_.shape[bj]].radius.size());
+  if (ni == 1 && nj == 1) return push_if_touching(fi, fj);
+  // Only the spheres of one body that reach into the other's bounding sphere can touch it: for two clumps
+  // meeting tip to tip that is a few of each body's spheres, not all ni * nj pairs.
+  const auto reaching = [&](std::uint32_t first, std::uint32_t count, std::uint32_t other,
+                            std::vector<std::uint32_t>& out) {
+    out.clear();
+    const Vec3& centre = bodies_.position[other];
+    for (std::uint32_t s = first; s < first + count; ++s) {
+      const double reach = sphere_radius_[s] + body_bound_[other];
+      if ((sphere_center_[s] - centre).squaredNorm() < reach * reach) out.push_back(s);
+    }
+  };
+  reaching(fi, ni, bj, reaching_a_);
+  if (reaching_a_.empty()) return;
+  reaching(fj, nj, bi, reaching_b_);
+  for (std::uint32_t i : reaching_a_)
+    for (std::uint32_t j : reaching_b_) push_if_touching(i, j);
+}
+
+void World::find_contacts() {
+  next_contacts_.clear();
+  grid_.build(bodies_.position, cell_size_);
+  grid_.for_each_candidate_pair([&](std::uint32_t bi, std::uint32_t bj) {
+    if (bodies_.fixed[bi] && bodies_.fixed[bj]) return;
+    const double reach = body_bound_[bi] + body_bound_[bj];
+    if ((bodies_.position[bi] - bodies_.position[bj]).squaredNorm() >= reach * reach) return;
+    add_sphere_pairs(bi, bj);
   });
   const auto key = [](const Contact& c) { return std::make_tuple(c.wall, c.sphere_a, c.sphere_b); };
   std::sort(next_contacts_.begin(), next_contacts_.end(), [&](const Contact& a, const Contact& b) { return key(a) < key(b); });
@@ -298,6 +330,7 @@ void World::step() {
   for (std::size_t b = 0; b < bodies_.size(); ++b)
     if (!bodies_.fixed[b]) second_half(b);
   ++steps_;
+  ++steps_taken_;
   // time = steps * dt rather than accumulated sums, so long runs and restarts agree exactly.
   time_ = time_offset_ + static_cast<double>(steps_ - step_offset_) * config_.time_step;
 #ifdef CORDEM_VALIDATE
@@ -306,7 +339,94 @@ void World::step() {
 }
 
 void World::run_until(double t_end) {
-  while (time_ < t_end - 0.5 * config_.time_step) step();
+  while (time_ < t_end - 0.5 * config_.time_step) {
+    const double remaining = std::ceil((t_end - time_) / config_.time_step - 0.5);
+    advance(static_cast<std::uint64_t>(std::max(1.0, remaining)));
+  }
+}
+
+std::uint64_t World::advance(std::uint64_t max_steps) {
+  if (!initialized_) initialize();
+  if (const std::uint64_t k = free_flight_steps(max_steps); k > 0) {
+    fast_forward(k);
+    return k;
+  }
+  step();
+  return 1;
+}
+
+namespace {
+// Fast-forwarding pays only over many steps, and the pair test is O(N^2): small scenes in flight only.
+constexpr std::size_t kMaxFastForwardBodies = 64;
+constexpr std::uint64_t kMinFastForwardSteps = 32;
+// Fixed steps resume at least this many steps before the earliest possible contact.
+constexpr std::uint64_t kFastForwardSafetySteps = 16;
+
+// Smallest t >= 0 with speed t + accel t^2 / 2 = distance (distance > 0); the worst-case travel of a body.
+double time_to_travel(double distance, double speed, double accel) {
+  if (accel <= 0.0) return speed > 0.0 ? distance / speed : std::numeric_limits<double>::infinity();
+  return 2.0 * distance / (speed + std::sqrt(speed * speed + 2.0 * accel * distance));
+}
+}  // namespace
+
+std::uint64_t World::free_flight_steps(std::uint64_t max_steps) const {
+  if (!config_.fast_forward || max_steps < kMinFastForwardSteps || !contacts_.empty()) return 0;
+  if (bodies_.size() > kMaxFastForwardBodies) return 0;
+  const double dt = config_.time_step;
+  const double g = config_.gravity.norm();
+  const double margin = config_.fast_forward_margin;
+  double horizon = static_cast<double>(max_steps + kFastForwardSafetySteps) * dt;
+  const auto speed = [&](std::size_t b) { return bodies_.fixed[b] ? 0.0 : bodies_.velocity[b].norm(); };
+  const auto accel = [&](std::size_t b) { return bodies_.fixed[b] ? 0.0 : g; };
+  for (std::size_t i = 0; i < bodies_.size(); ++i)
+    for (std::size_t j = i + 1; j < bodies_.size(); ++j) {
+      if (bodies_.fixed[i] && bodies_.fixed[j]) continue;
+      const double gap = (bodies_.position[i] - bodies_.position[j]).norm() - body_bound_[i] - body_bound_[j] - margin;
+      if (gap <= 0.0) return 0;
+      horizon = std::min(horizon, time_to_travel(gap, speed(i) + speed(j), accel(i) + accel(j)));
+    }
+  thread_local std::vector<contact::WallHit> hits;
+  for (std::size_t b = 0; b < bodies_.size(); ++b) {
+    if (bodies_.fixed[b]) continue;
+    const double v = speed(b), reach = v * horizon + 0.5 * g * horizon * horizon;
+    // Walls within the reach of the body's bounding sphere over the horizon; their nearest point bounds the flight.
+    const double search = body_bound_[b] + margin + reach;
+    for (std::size_t w = 0; w < walls_.size(); ++w) {
+      hits.clear();
+      contact::sphere_wall_contacts(bodies_.position[b], search, walls_[w], wall_grids_[w].get(), hits);
+      if (hits.empty()) continue;
+      double deepest = 0;
+      for (const auto& h : hits) deepest = std::max(deepest, h.overlap);
+      const double clearance = search - deepest - body_bound_[b] - margin;
+      if (clearance <= 0.0) return 0;
+      horizon = std::min(horizon, time_to_travel(clearance, v, g));
+    }
+  }
+  const double whole_steps = std::floor(horizon / dt) - static_cast<double>(kFastForwardSafetySteps);
+  if (!(whole_steps >= static_cast<double>(kMinFastForwardSteps))) return 0;
+  return std::min(max_steps, static_cast<std::uint64_t>(whole_steps));
+}
+
+void World::fast_forward(std::uint64_t steps) {
+  // No contact can act, so every step's force is the weight and its torque zero, as compute_forces() would find
+  // them: the bodies are moved by the integrator's own update (velocity Verlet, exact for the parabola; the
+  // free-rotor sequence for clumps) without detecting contacts, so the flight is bit-identical to fixed steps
+  // and costs a few per cent of them.
+  for (std::size_t b = 0; b < bodies_.size(); ++b) {
+    if (bodies_.fixed[b]) continue;
+    for (std::uint64_t k = 0; k < steps; ++k) {
+      first_half(b);
+      second_half(b);
+    }
+  }
+  update_spheres();
+  compute_forces();
+  steps_ += steps;
+  ++steps_taken_;
+  time_ = time_offset_ + static_cast<double>(steps_ - step_offset_) * config_.time_step;
+#ifdef CORDEM_VALIDATE
+  check_invariants(*this);
+#endif
 }
 
 std::uint64_t World::state_hash() const {

@@ -25,10 +25,17 @@ struct WorldConfig {
   Vec3 gravity = Vec3::Zero();
   contact::ContactOptions contact;
   contact::ClumpIntegrator clump_integrator = contact::ClumpIntegrator::no_squish;
-  /// Broad-phase cell edge; 0 = the largest sphere diameter.
+  /// Broad-phase cell edge, at least the largest sphere diameter; raised to the largest body bounding diameter
+  /// (the broad phase pairs bodies). 0 = that diameter.
   double cell_size = 0;
   /// OpenMP threads for the contact loop; results do not depend on it.
   int threads = 1;
+  /// Free-flight fast-forward in advance(): while no contact is possible (bounding spheres and walls, with their
+  /// worst-case motion), bodies fly ballistically and rotate torque-free over many steps at once.
+  bool fast_forward = true;
+  /// Clearance a fast-forward keeps between bounding spheres, and to walls, when it ends (m); a recorder that
+  /// samples by proximity sets its trigger margin here so no sample inside that margin is skipped.
+  double fast_forward_margin = 0;
 };
 
 /// One element contact (sphere-sphere or sphere-wall) with its history and this step's results.
@@ -73,13 +80,19 @@ class World {
   /// Computes the forces of the initial state; call once after adding everything, before step().
   void initialize();
   void step();
+  /// Advances the clock by at most max_steps steps: a fast-forward over many steps when nothing can touch within
+  /// them (config.fast_forward), otherwise one fixed step. Returns the steps advanced.
+  std::uint64_t advance(std::uint64_t max_steps);
   /// Starts the clock at t (a scene whose initial state is at t != 0).
   void set_time(double t) { time_ = time_offset_ = t; step_offset_ = steps_; }
   /// Integrates until time >= t_end (never past it by more than one step).
   void run_until(double t_end);
 
   double time() const { return time_; }
+  /// Steps of the clock (time = steps * dt), fast-forwarded ones included.
   std::uint64_t steps() const { return steps_; }
+  /// Force evaluations actually made: fixed steps plus one per fast-forward.
+  std::uint64_t steps_taken() const { return steps_taken_; }
   const WorldConfig& config() const { return config_; }
   body::BodyStore& bodies() { return bodies_; }
   const body::BodyStore& bodies() const { return bodies_; }
@@ -110,7 +123,12 @@ class World {
   void update_spheres();
   void compute_forces();
   void find_contacts();
+  /// Appends the touching sphere pairs of two bodies whose bounding spheres overlap.
+  void add_sphere_pairs(std::uint32_t body_i, std::uint32_t body_j);
   void evaluate_contacts();
+  /// Steps (<= max_steps) over which no contact can start, or 0 when fast-forwarding is not worth it.
+  std::uint64_t free_flight_steps(std::uint64_t max_steps) const;
+  void fast_forward(std::uint64_t steps);
   void first_half(std::size_t body);
   void second_half(std::size_t body);
 
@@ -127,13 +145,16 @@ class World {
   std::vector<double> sphere_radius_;
   std::vector<std::uint32_t> sphere_body_;
   std::vector<std::uint32_t> body_first_sphere_;
-  contact::CellGrid grid_;
+  std::vector<double> body_bound_;  // bounding-sphere radius about the centre of mass, per body
+  contact::CellGrid grid_;          // over bodies (centre of mass, bounding sphere)
   double cell_size_ = 0;
+  std::vector<std::uint32_t> reaching_a_, reaching_b_;  // scratch of add_sphere_pairs
 
   std::vector<Contact> contacts_;       // sorted: sphere-sphere by (a, b), then wall contacts by (a, wall, element)
   std::vector<Contact> next_contacts_;  // scratch for the merge
   double time_ = 0;
   std::uint64_t steps_ = 0;
+  std::uint64_t steps_taken_ = 0;
   // time = time_offset_ + (steps_ - step_offset_) dt; an offset is set when a scene starts at t != 0.
   double time_offset_ = 0;
   std::uint64_t step_offset_ = 0;

@@ -114,6 +114,7 @@ std::unique_ptr<integrate::World> make_world(const CollisionTestConfig& config) 
   pairs.set(kPlateMaterial, kPlateMaterial, body::make_pair_params(m.plate, m.plate, m.grain_plate));
   integrate::WorldConfig wc;
   wc.time_step = m.time_step;
+  wc.fast_forward = config.fast_forward;
   wc.gravity = Vec3(0, 0, -kGravity);
   return std::make_unique<integrate::World>(wc, std::vector<body::Material>{m.grain, m.plate}, pairs,
                                             std::vector<body::Shape>{*config.grain});
@@ -284,7 +285,11 @@ std::shared_ptr<const geometry::ClumpTemplate> default_grain() {
   return grain;
 }
 
-Approach run_approach(const CollisionTestConfig& config) {
+namespace {
+
+// The world of the whole test with both grains at their start poses (rig: at rest on the plates; direct: just
+// apart, flying at the impact velocity). The grain-grain pair uses config.input_cor.
+std::unique_ptr<integrate::World> start_world(const CollisionTestConfig& config) {
   if (config.mode == CollisionMode::rig && !config.rig_solved)
     throw std::logic_error("run_approach: rig geometry not solved (call solve_rig)");
   auto world = make_world(config);
@@ -319,40 +324,124 @@ Approach run_approach(const CollisionTestConfig& config) {
                v * Vec3(-std::cos(th), 0, -std::sin(th)), Vec3::Zero());
   }
   world->initialize();
-  // Step until the grains touch; keep the state of the step before. States are copied only once the bounding
-  // spheres overlap, so the long slide costs no copies.
-  integrate::WorldState before = world->state();
-  const double give_up = world->time() + 3.0;
+  return world;
+}
+
+ImpactMeasurement measure_impact(const integrate::World& world) {
+  ImpactMeasurement m;
+  m.v1 = world.bodies().velocity[0];
+  m.v2 = world.bodies().velocity[1];
+  m.velocity = 0.5 * (m.v1.norm() + m.v2.norm());
+  const auto angle = [](const Vec3& v) { return std::atan2(-v.z(), std::hypot(v.x(), v.y())) / kDeg; };
+  m.angle_deg = 0.5 * (angle(m.v1) + angle(m.v2));
+  m.time = world.time();
+  return m;
+}
+
+// Steps until the grains touch. on_close(world) sees every state, before its step, in which the bounding spheres
+// are less than a few steps of travel apart: the state just before the first contact is the last one it sees.
+template <class OnClose>
+void step_to_first_contact(integrate::World& world, const CollisionTestConfig& config, OnClose on_close) {
+  const double give_up = world.time() + 3.0;
+  const double dt = world.config().time_step;
   while (true) {
-    const bool close = bounding_gap(*world) < 0.0;
-    if (close) before = world->state();
-    world->step();
-    if (grains_touch(*world)) {
-      if (!close) before = world->state();  // touched within one step of the spheres overlapping: rare
+    const auto& b = world.bodies();
+    const double closing_per_step = (b.velocity[0].norm() + b.velocity[1].norm()) * dt;
+    const bool close = bounding_gap(world) < 4.0 * closing_per_step;
+    if (close) on_close(world);
+    // Fast-forwarding (free flight only) stops well before the bounding spheres can overlap, so no close state
+    // is skipped; close states are stepped one by one.
+    const bool stepped_one = close ? (world.step(), true)
+                                   : world.advance(static_cast<std::uint64_t>(std::max(1.0, (give_up - world.time()) / dt))) == 1;
+    if (grains_touch(world)) {
+      if (!close && stepped_one) throw std::logic_error("collision test: contact state lost");
       break;
     }
-    if (world->time() > give_up)
+    if (world.time() > give_up)
       throw std::runtime_error(fmt::format("the grains did not meet within 3 s (rig a = {} m, beta = {} deg)",
                                            config.rig.a, config.rig.beta_deg));
   }
+}
+
+using Clock = std::chrono::steady_clock;
+
+// Samples the collision from the state just before first contact (first_sample) to separation, runs the camera
+// window and analyses it. contact_step_done: the world has already taken the step into the first contact.
+CollisionTestResult finish_collision(integrate::World& world, const CollisionTestConfig& config,
+                                     const ImpactMeasurement& impact, std::uint64_t approach_steps,
+                                     analysis::Sample first_sample, std::vector<ContactExtras> first_extras,
+                                     bool contact_step_done, Clock::time_point start) {
+  CollisionTestResult result;
+  result.impact = impact;
+  result.rig = config.rig;
+  auto& rec = result.record;
+  rec.body_source = rec.contact_source = "collision test";
+  for (int i = 0; i < 2; ++i) {
+    rec.body[i].id = i + 1;
+    rec.body[i].mass = world.bodies().mass[i];
+    rec.body[i].principal_moments = world.bodies().principal_inertia[i];
+  }
+  const double dt = world.config().time_step;
+  const double interval = config.materials.sample_interval;
+  double next_sample = first_sample.time;
+  result.contact_extras.push_back(std::move(first_extras));
+  rec.samples.push_back(std::move(first_sample));
+  next_sample += interval;
+  double last_contact = world.time();
+  bool touched = false;
+  const double give_up = world.time() + 0.05;
+  for (bool stepped = contact_step_done;; stepped = false) {
+    if (!stepped) world.step();
+    const bool touching = grains_touch(world);
+    if (touching) touched = true, last_contact = world.time();
+    if (world.time() + 1e-9 * dt >= next_sample || touching != !rec.samples.back().contacts.empty()) {
+      result.contact_extras.emplace_back();
+      rec.samples.push_back(collision_sample(world, &result.contact_extras.back()));
+      next_sample = (std::floor(world.time() / interval + 1e-9) + 1.0) * interval;
+    }
+    if (touched && !touching && world.time() - last_contact >= config.settle_after) break;
+    if (world.time() > give_up) throw std::runtime_error("the collision did not end within 50 ms");
+  }
+  // Camera: positions and front-view angles at the window's ends (Eq. 37-40).
+  const integrate::WorldState at_start = world.state();
+  const double t0 = world.time();
+  world.run_until(t0 + config.post_window);
+  const double span = world.time() - t0;
+  const auto& b0 = at_start.bodies;
+  const auto& b1 = world.bodies();
+  const auto unwrap = [](double d) { return std::remainder(d, 2.0 * kPi); };
+  result.post_v1 = (b1.position[0] - b0.position[0]) / span;
+  result.post_v2 = (b1.position[1] - b0.position[1]) / span;
+  result.post_w1 = Vec3(0, -unwrap(front_view_angle(b1.orientation[0]) - front_view_angle(b0.orientation[0])) / span, 0);
+  result.post_w2 = Vec3(0, -unwrap(front_view_angle(b1.orientation[1]) - front_view_angle(b0.orientation[1])) / span, 0);
+  result.steps = approach_steps + world.steps_taken();
+  result.simulated_s = world.time();
+
+  analysis::AnalysisOptions options;
+  options.friction_coefficient = config.materials.grain_static_friction;
+  const auto collisions = analysis::analyze_collisions(rec, options);
+  if (collisions.empty()) throw std::runtime_error("the analyser found no collision in the record");
+  result.collision = collisions.front();
+  result.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
+  return result;
+}
+
+}  // namespace
+
+Approach run_approach(const CollisionTestConfig& config) {
+  auto world = start_world(config);
+  // States are copied only once the bounding spheres overlap, so the long slide costs no copies.
   Approach a;
-  a.state = before;
-  a.impact = [&] {
-    ImpactMeasurement m;
-    m.v1 = before.bodies.velocity[0];
-    m.v2 = before.bodies.velocity[1];
-    m.velocity = 0.5 * (m.v1.norm() + m.v2.norm());
-    const auto angle = [](const Vec3& v) { return std::atan2(-v.z(), std::hypot(v.x(), v.y())) / kDeg; };
-    m.angle_deg = 0.5 * (angle(m.v1) + angle(m.v2));
-    m.time = before.time;
-    return m;
-  }();
-  a.steps = before.steps;
+  step_to_first_contact(*world, config, [&](const integrate::World& w) {
+    a.state = w.state();
+    a.impact = measure_impact(w);
+    a.steps = w.steps_taken();
+  });
   return a;
 }
 
 CollisionTestResult run_collision(const CollisionTestConfig& config, const Approach& approach) {
-  const auto start = std::chrono::steady_clock::now();
+  const auto start = Clock::now();
   auto world = make_world(config);
   if (config.mode == CollisionMode::rig) add_platform(*world, config);
   // Bodies must exist before restoring; their initial values are overwritten by the approach state.
@@ -360,66 +449,29 @@ CollisionTestResult run_collision(const CollisionTestConfig& config, const Appro
   world->add_body(0, kGrainMaterial, Vec3(1, 0, 0), Vec3::Zero(), Quat::Identity(), Vec3::Zero(), 2);
   world->initialize();
   world->restore(approach.state);
+  std::vector<ContactExtras> extras;
+  analysis::Sample first = collision_sample(*world, &extras);
+  return finish_collision(*world, config, approach.impact, approach.steps, std::move(first), std::move(extras),
+                          false, start);
+}
 
-  CollisionTestResult result;
-  result.impact = approach.impact;
-  result.rig = config.rig;
-  auto& rec = result.record;
-  rec.body_source = rec.contact_source = "collision test";
-  for (int i = 0; i < 2; ++i) {
-    rec.body[i].id = i + 1;
-    rec.body[i].mass = world->bodies().mass[i];
-    rec.body[i].principal_moments = world->bodies().principal_inertia[i];
-  }
-  const double dt = world->config().time_step;
-  const double interval = config.materials.sample_interval;
-  double next_sample = world->time();
-  const auto take_sample = [&] {
-    result.contact_extras.emplace_back();
-    rec.samples.push_back(collision_sample(*world, &result.contact_extras.back()));
-  };
-  take_sample();
-  next_sample += interval;
-  double last_contact = world->time();
-  bool touched = false;
-  const double give_up = world->time() + 0.05;
-  while (true) {
-    world->step();
-    const bool touching = grains_touch(*world);
-    if (touching) touched = true, last_contact = world->time();
-    if (world->time() + 1e-9 * dt >= next_sample || touching != !rec.samples.back().contacts.empty()) {
-      take_sample();
-      next_sample = (std::floor(world->time() / interval + 1e-9) + 1.0) * interval;
-    }
-    if (touched && !touching && world->time() - last_contact >= config.settle_after) break;
-    if (world->time() > give_up) throw std::runtime_error("the collision did not end within 50 ms");
-  }
-  // Camera: positions and front-view angles at the window's ends (Eq. 37-40).
-  const integrate::WorldState at_start = world->state();
-  const double t0 = world->time();
-  world->run_until(t0 + config.post_window);
-  const double span = world->time() - t0;
-  const auto& b0 = at_start.bodies;
-  const auto& b1 = world->bodies();
-  const auto unwrap = [](double d) { return std::remainder(d, 2.0 * kPi); };
-  result.post_v1 = (b1.position[0] - b0.position[0]) / span;
-  result.post_v2 = (b1.position[1] - b0.position[1]) / span;
-  result.post_w1 = Vec3(0, -unwrap(front_view_angle(b1.orientation[0]) - front_view_angle(b0.orientation[0])) / span, 0);
-  result.post_w2 = Vec3(0, -unwrap(front_view_angle(b1.orientation[1]) - front_view_angle(b0.orientation[1])) / span, 0);
-  result.steps = approach.steps + (world->steps() - approach.state.steps);
-  result.simulated_s = world->time();
-
-  analysis::AnalysisOptions options;
-  options.friction_coefficient = config.materials.grain_static_friction;
-  const auto collisions = analysis::analyze_collisions(rec, options);
-  if (collisions.empty()) throw std::runtime_error("the analyser found no collision in the record");
-  result.collision = collisions.front();
-  result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return result;
+CollisionTestResult run_collision_unsplit(const CollisionTestConfig& config) {
+  const auto start = Clock::now();
+  auto world = start_world(config);
+  analysis::Sample before;
+  std::vector<ContactExtras> before_extras;
+  ImpactMeasurement impact;
+  step_to_first_contact(*world, config, [&](const integrate::World& w) {
+    before_extras.clear();
+    before = collision_sample(w, &before_extras);
+    impact = measure_impact(w);
+  });
+  // The steps of the approach are counted by the same world; finish_collision adds none twice.
+  return finish_collision(*world, config, impact, 0, std::move(before), std::move(before_extras), true, start);
 }
 
 CollisionTestResult run_collision_test(const CollisionTestConfig& config) {
-  const auto start = std::chrono::steady_clock::now();
+  const auto start = Clock::now();
   CollisionTestConfig c = config;
   if (c.mode == CollisionMode::rig && !c.rig_solved) {
     c.rig = solve_rig(c);
@@ -427,7 +479,7 @@ CollisionTestResult run_collision_test(const CollisionTestConfig& config) {
   }
   const Approach a = run_approach(c);
   CollisionTestResult r = run_collision(c, a);
-  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  r.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
   return r;
 }
 

@@ -68,6 +68,7 @@ struct CollisionTestConfig {
   double direct_gap = 0.2e-3;   // direct mode: surface gap along X at the start (m)
   double post_window = 2e-3;    // camera window after separation for Eq. 37-40 (s)
   double settle_after = 5e-4;   // keep simulating this long after separation before the camera window (s)
+  bool fast_forward = true;     // free flight in large exact steps (integrate::WorldConfig::fast_forward)
 };
 
 /// Impact conditions measured just before the first grain-grain contact.
@@ -115,6 +116,10 @@ Approach run_approach(const CollisionTestConfig& config);
 
 /// Runs the collision from an approach with config.input_cor and analyses it.
 CollisionTestResult run_collision(const CollisionTestConfig& config, const Approach& approach);
+
+/// The same test in one world from start to end, with no stored approach: what run_collision from a stored
+/// approach reproduces bit for bit (tested), and the campaign's "no reuse" mode.
+CollisionTestResult run_collision_unsplit(const CollisionTestConfig& config);
 
 /// run_approach + run_collision.
 CollisionTestResult run_collision_test(const CollisionTestConfig& config);

@@ -76,6 +76,11 @@ bool SampleClock::due(const integrate::World& world) {
   return low_due || high_due;
 }
 
+double SampleClock::next_due_time() const {
+  const bool dense = config_.trigger == SampleTrigger::always || (config_.trigger == SampleTrigger::proximity && window_open_);
+  return dense ? std::min(next_low_, next_high_) : next_low_;
+}
+
 nlohmann::json SampleClock::state() const {
   return {{"next_low", next_low_}, {"next_high", next_high_}, {"window_open", window_open_}, {"last_close", last_close_time_}};
 }
@@ -217,6 +222,14 @@ void Recorder::after_step(const integrate::World& world) {
   }
 }
 
+double Recorder::next_event_time() const {
+  double t = clock_.next_due_time();
+  if (scene_.output.vtk) t = std::min(t, next_vtk_);
+  if (next_checkpoint_ < scene_.output.checkpoint_times.size())
+    t = std::min(t, scene_.output.checkpoint_times[next_checkpoint_]);
+  return t;
+}
+
 void Recorder::write_checkpoint(const integrate::World& world, const std::filesystem::path& path) const {
   nlohmann::json j = world.checkpoint();
   j["sampling"] = clock_.state();
@@ -234,6 +247,7 @@ void Recorder::finish(const integrate::World& world, double wall_seconds) {
       {"settings", scene_.settings},
       {"end_time", world.time()},
       {"steps", world.steps()},
+      {"steps_taken", world.steps_taken()},
       {"samples", samples_},
       {"contact_rows", contact_rows_},
       {"state_hash", fmt::format("{:016x}", world.state_hash())},

@@ -22,6 +22,8 @@ class SampleClock {
   /// True when the state after the latest step should be recorded.
   bool due(const integrate::World& world);
   bool window_open() const { return window_open_; }
+  /// Earliest time a sample can next be due (the proximity window opens only inside the fast-forward margin).
+  double next_due_time() const;
   nlohmann::json state() const;
   void restore(const nlohmann::json& j);
 
@@ -43,6 +45,8 @@ class Recorder {
   /// Call after every step (and once before the first step for the initial state).
   void after_step(const integrate::World& world);
   void record(const integrate::World& world);
+  /// Earliest time at which after_step() would write anything: a fast-forward may run up to it, not past it.
+  double next_event_time() const;
   /// Renames the time series into place and writes summary.json and the final checkpoint.
   void finish(const integrate::World& world, double wall_seconds);
   std::size_t samples() const { return samples_; }

@@ -354,6 +354,7 @@ Scene build_scene(toml::table& doc, const Context& ctx) {
   config.gravity = sim.vec3("gravity", Vec3(0, 0, -9.81));
   config.threads = static_cast<int>(sim.integer("threads", 1));
   if (config.threads < 1) sim.fail_at(*sim.node("threads"), "threads", "must be at least 1");
+  config.fast_forward = sim.boolean("fast_forward", true);
   config.cell_size = sim.number("cell_size", 0.0);
   if (config.cell_size < 0) sim.fail_at(*sim.node("cell_size"), "cell_size", "must not be negative");
   scene.duration = sim.number("duration");
@@ -447,6 +448,10 @@ Scene build_scene(toml::table& doc, const Context& ctx) {
     sim.fail_at(*sim.node("cell_size"), "cell_size",
                 fmt::format("{} m is below the largest sphere diameter {} m", config.cell_size, 2 * max_radius));
 
+  if (const toml::table* out = root.table("output")) scene.output = read_output(TomlReader(*out, "output", ctx.file));
+  // A fast-forward must not jump into the proximity window the recorder samples densely.
+  if (scene.output.trigger == SampleTrigger::proximity) config.fast_forward_margin = scene.output.trigger_margin;
+
   scene.world = std::make_unique<World>(config, materials, pairs, shapes);
   for (const auto& b : pending) {
     const std::size_t i = scene.world->add_body(b.shape, b.material, b.x, b.v, b.q, b.w, b.id);
@@ -461,7 +466,6 @@ Scene build_scene(toml::table& doc, const Context& ctx) {
                                                 materials[b.material].name, materials[w.material].name));
   }
 
-  if (const toml::table* out = root.table("output")) scene.output = read_output(TomlReader(*out, "output", ctx.file));
   if (const toml::table* init = root.table("initial")) {
     TomlReader r(*init, "initial", ctx.file);
     scene.initial_checkpoint = resolve(ctx, r.string("checkpoint"));
@@ -475,7 +479,8 @@ Scene build_scene(toml::table& doc, const Context& ctx) {
                     {"gravity", {config.gravity.x(), config.gravity.y(), config.gravity.z()}},
                     {"bodies", pending.size()},
                     {"walls", scene.world->walls().size()},
-                    {"threads", config.threads}};
+                    {"threads", config.threads},
+                    {"fast_forward", config.fast_forward}};
   return scene;
 }
 

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 
 namespace cordem {
 namespace {
@@ -79,6 +80,73 @@ TEST(CollisionRig, FlatClumpLeavesAnInclinedPlateAtTheSlidingSpeed) {
   const double travelled = world.bodies().position[0].dot(down) - start;
   const double expected = std::sqrt(2 * g * travelled * (std::sin(beta) - mu * std::cos(beta)));
   EXPECT_NEAR(world.bodies().velocity[0].norm(), expected, 0.01 * expected);
+}
+
+// Everything a run hands to the campaign and the report, compared bit for bit.
+void expect_bitwise_equal(const scene::CollisionTestResult& a, const scene::CollisionTestResult& b,
+                          bool same_steps_taken = true) {
+  const auto same = [](double x, double y) { return std::memcmp(&x, &y, sizeof x) == 0; };
+  const auto same_vec = [&](const Vec3& x, const Vec3& y) { return same(x.x(), y.x()) && same(x.y(), y.y()) && same(x.z(), y.z()); };
+  EXPECT_TRUE(same(a.collision.cor.energetic, b.collision.cor.energetic)) << a.collision.cor.energetic << " " << b.collision.cor.energetic;
+  EXPECT_TRUE(same(a.collision.cor.kinematic, b.collision.cor.kinematic));
+  EXPECT_TRUE(same(a.collision.cor.kinetic, b.collision.cor.kinetic));
+  EXPECT_TRUE(same_vec(a.post_v1, b.post_v1) && same_vec(a.post_v2, b.post_v2));
+  EXPECT_TRUE(same_vec(a.post_w1, b.post_w1) && same_vec(a.post_w2, b.post_w2));
+  EXPECT_TRUE(same(a.impact.velocity, b.impact.velocity) && same(a.impact.angle_deg, b.impact.angle_deg));
+  if (same_steps_taken) {
+    EXPECT_EQ(a.steps, b.steps);
+  }
+  ASSERT_EQ(a.record.samples.size(), b.record.samples.size());
+  for (std::size_t i = 0; i < a.record.samples.size(); ++i) {
+    const auto &sa = a.record.samples[i], &sb = b.record.samples[i];
+    ASSERT_TRUE(same(sa.time, sb.time)) << i;
+    for (int k = 0; k < 2; ++k) {
+      ASSERT_TRUE(same_vec(sa.body[k].position, sb.body[k].position)) << "sample " << i;
+      ASSERT_TRUE(same_vec(sa.body[k].angular_velocity, sb.body[k].angular_velocity)) << "sample " << i;
+    }
+    ASSERT_EQ(sa.contacts.size(), sb.contacts.size()) << i;
+    for (std::size_t c = 0; c < sa.contacts.size(); ++c)
+      ASSERT_TRUE(same(sa.contacts[c].normal_force, sb.contacts[c].normal_force)) << "sample " << i;
+  }
+}
+
+// The approach is run once with one input COR and reused for others: each reuse equals a run in one world from
+// start to end with that COR.
+void expect_reuse_equals_full_run(scene::CollisionTestConfig c) {
+  c.perturb = true;
+  c.seed = 7;
+  c.input_cor = 0.5;
+  const scene::Approach approach = scene::run_approach(c);
+  for (double e : {0.2, 0.7}) {
+    c.input_cor = e;
+    expect_bitwise_equal(scene::run_collision(c, approach), scene::run_collision_unsplit(c));
+  }
+}
+
+TEST(ApproachReuse, DirectModeEqualsAFullRunBitForBit) {
+  auto c = paper_config(45, 1.2);
+  c.mode = scene::CollisionMode::direct;
+  expect_reuse_equals_full_run(c);
+}
+
+TEST(ApproachReuse, RigModeEqualsAFullRunBitForBit) {
+  auto c = paper_config(60, 0.9);
+  c.rig.a = 0.03;
+  c.rig.beta_deg = 50;
+  c.rig_solved = true;
+  expect_reuse_equals_full_run(c);
+}
+
+TEST(ApproachReuse, FastForwardGivesTheSameRigCollisionInFewerSteps) {
+  auto c = paper_config(60, 0.9);
+  c.rig.a = 0.03;
+  c.rig.beta_deg = 50;
+  c.rig_solved = true;
+  const auto on = scene::run_collision_test(c);
+  c.fast_forward = false;
+  const auto off = scene::run_collision_test(c);
+  EXPECT_LT(on.steps, off.steps);
+  expect_bitwise_equal(on, off, false);
 }
 
 TEST(CollideCommand, JsonHasEveryDocumentedKey) {
