@@ -169,11 +169,6 @@ std::optional<Scheduler::Dispatch> Scheduler::try_take(int rank) {
   return take_locked(rank);
 }
 
-void Scheduler::wait_for_queue(std::chrono::milliseconds timeout) {
-  std::unique_lock lock(mutex_);
-  wake_.wait_for(lock, timeout, [this] { return stopping_ || !queue_.empty(); });
-}
-
 void Scheduler::complete(std::uint64_t id, int rank, const std::string& result) {
   std::unique_lock lock(mutex_);
   auto it = pending_.find(id);

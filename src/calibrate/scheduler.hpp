@@ -86,8 +86,6 @@ class Scheduler {
   std::optional<Dispatch> try_take(int rank);
   void complete(std::uint64_t id, int rank, const std::string& result);
   void fail(std::uint64_t id, const std::string& message);
-  /// Sleeps until a task is queued or `timeout` passes.
-  void wait_for_queue(std::chrono::milliseconds timeout);
 
  private:
   struct Pending {
