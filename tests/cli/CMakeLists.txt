@@ -26,10 +26,18 @@ cordem_test_binary(cordem_cli_sweep_tests
 add_dependencies(cordem_cli_sweep_tests cordem)
 if(CORDEM_HAVE_MPI)
   # Runs mpirun with 1 to 3 ranks (docs/cluster.md); only where the farm is built.
-  cordem_test_binary(cordem_cli_mpi_tests
-    SOURCES mpi_test.cpp
-    DEPS cordem_core nlohmann_json::nlohmann_json
-    LABELS "cli;mpi")
-  target_compile_definitions(cordem_cli_mpi_tests PRIVATE CORDEM_MPIEXEC="${MPIEXEC_EXECUTABLE}")
-  add_dependencies(cordem_cli_mpi_tests cordem)
+  if(MPIEXEC_EXECUTABLE)
+    cordem_test_binary(cordem_cli_mpi_tests
+      SOURCES mpi_test.cpp
+      DEPS cordem_core nlohmann_json::nlohmann_json
+      LABELS "cli;mpi")
+    target_compile_definitions(cordem_cli_mpi_tests PRIVATE CORDEM_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+    add_dependencies(cordem_cli_mpi_tests cordem)
+  endif()
+else()
+  cordem_test_binary(cordem_cli_no_mpi_tests
+    SOURCES no_mpi_test.cpp
+    DEPS cordem_core
+    LABELS cli)
+  add_dependencies(cordem_cli_no_mpi_tests cordem)
 endif()
