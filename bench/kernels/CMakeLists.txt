@@ -1,4 +1,4 @@
 add_executable(cordem_bench_kernels contact_bench.cpp)
-target_link_libraries(cordem_bench_kernels PRIVATE cordem_integrate benchmark::benchmark benchmark::benchmark_main)
+target_link_libraries(cordem_bench_kernels PRIVATE cordem_integrate cordem_scene benchmark::benchmark benchmark::benchmark_main)
 target_include_directories(cordem_bench_kernels PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 cordem_set_warnings(cordem_bench_kernels)

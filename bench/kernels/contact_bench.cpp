@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: cordem developers
-// Kernel benchmarks: one Hertz-Mindlin evaluation, and one World step of N spheres settling in a box.
+// Kernel benchmarks: one Hertz-Mindlin evaluation, one World step of N spheres settling in a box, and the steps of
+// the collision test: a 42-sphere grain sliding down a plate, and two grains in flight.
 #include "contact/hertz_mindlin.hpp"
+#include "scene/collision_test.hpp"
 #include "support/world_builder.hpp"
 
 #include <benchmark/benchmark.h>
@@ -51,6 +53,46 @@ void BM_WorldStepSpheres(benchmark::State& state) {
   state.counters["contacts"] = static_cast<double>(world.contacts().size());
 }
 BENCHMARK(BM_WorldStepSpheres)->Arg(10000)->Arg(50000)->Unit(benchmark::kMillisecond);
+
+// The rig's slide: one maize grain (42 spheres) lying on a 50 deg steel plate, stepped as it slides.
+void BM_GrainSlideStep(benchmark::State& state) {
+  const auto grain = scene::default_grain();
+  const auto maize = testing::make_material(2 * 1.37e8 * 1.4, 0.4, 1164);
+  const auto steel = testing::make_material(2 * 7e10 * 1.3, 0.3, 7850, "steel");
+  auto world = testing::make_world({maize, steel}, {0.5, 0.372, 0.0607}, {*grain}, 9.19e-7, Vec3(0, 0, -9.81));
+  const double beta = 50 * kPi / 180;
+  const Vec3 down(std::cos(beta), 0, -std::sin(beta)), n(std::sin(beta), 0, std::cos(beta));
+  Mat3 axes;
+  axes.col(0) = down, axes.col(1) = n.cross(down), axes.col(2) = n;
+  body::Wall plate;
+  plate.material = 1;
+  plate.geometry = body::SolidBoxWall{-0.006 * n, Quat(axes), Vec3(1.0, 0.03, 0.006)};
+  world.add_wall(plate);
+  // Principal axis 3 (the thinnest) along the plate normal: the grain lies flat, just touching.
+  world.add_body(0, 0, grain->max_radius() * n, Vec3::Zero(), Quat(axes), Vec3::Zero(), 0);
+  world.initialize();
+  for (int s = 0; s < 20000; ++s) world.step();  // settle onto the plate and start sliding
+  for (auto _ : state) world.step();
+  state.counters["contacts"] = static_cast<double>(world.contacts().size());
+}
+BENCHMARK(BM_GrainSlideStep)->Unit(benchmark::kMicrosecond);
+
+// Two grains approaching in free flight, contact detection every step (fast-forward off) or not (on).
+void BM_TwoGrainsFlightStep(benchmark::State& state) {
+  const bool fast_forward = state.range(0) != 0;
+  const auto grain = scene::default_grain();
+  const auto maize = testing::make_material(2 * 1.37e8 * 1.4, 0.4, 1164);
+  auto world = testing::make_world({maize}, {0.5, 0.372, 0.0607}, {*grain}, 9.19e-7, Vec3::Zero(), {}, 1, fast_forward);
+  world.add_body(0, 0, Vec3(-1, 0, 0), Vec3(1e-3, 0, 0), Quat::Identity(), Vec3(3, -5, 8), 0);
+  world.add_body(0, 0, Vec3(1, 0, 0), Vec3(-1e-3, 0, 0), Quat::Identity(), Vec3(-2, 7, 1), 1);
+  world.initialize();
+  std::uint64_t simulated = 0;
+  for (auto _ : state) simulated += world.advance(1000);
+  state.counters["ns_per_simulated_step"] = benchmark::Counter(
+      static_cast<double>(simulated) / static_cast<double>(state.iterations()),
+      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_TwoGrainsFlightStep)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace cordem

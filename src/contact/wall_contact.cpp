@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 namespace cordem::contact {
 
@@ -38,13 +39,22 @@ void rectangle_contact(const Vec3& c, double r, const body::RectangleWall& w, st
   push_closest_point_hit(c, r, closest, h >= 0.0 ? w.normal : Vec3(-w.normal), 0, out);
 }
 
-void box_contact(const Vec3& c, double r, const body::SolidBoxWall& b, std::vector<WallHit>& out) {
-  const Vec3 local = b.orientation.conjugate() * (c - b.center);
+// A box's rotation as a matrix, computed once for all the spheres of a body.
+struct BoxFrame {
+  Mat3 to_space;  // columns: the box axes in space
+  Vec3 center;
+  Vec3 half_size;
+  explicit BoxFrame(const body::SolidBoxWall& b)
+      : to_space(b.orientation.toRotationMatrix()), center(b.center), half_size(b.half_size) {}
+};
+
+void box_contact(const Vec3& c, double r, const BoxFrame& b, std::vector<WallHit>& out) {
+  const Vec3 local = b.to_space.transpose() * (c - b.center);
   const Vec3 clamped = local.cwiseMax(-b.half_size).cwiseMin(b.half_size);
   if (clamped != local) {
     // Most spheres are far from most boxes: reject in the box frame before going back to space.
     if ((local - clamped).squaredNorm() >= r * r) return;
-    push_closest_point_hit(c, r, b.center + b.orientation * clamped, Vec3::UnitZ(), 0, out);
+    push_closest_point_hit(c, r, b.center + b.to_space * clamped, Vec3::UnitZ(), 0, out);
     return;
   }
   // Centre inside the box: push out through the nearest face.
@@ -54,9 +64,7 @@ void box_contact(const Vec3& c, double r, const body::SolidBoxWall& b, std::vect
     const double gap = b.half_size[k] - std::abs(local[k]);
     if (gap < best) best = gap, axis = k;
   }
-  Vec3 n_local = Vec3::Zero();
-  n_local[axis] = local[axis] >= 0.0 ? 1.0 : -1.0;
-  out.push_back({0, b.orientation * n_local, r + best});
+  out.push_back({0, Vec3((local[axis] >= 0.0 ? 1.0 : -1.0) * b.to_space.col(axis)), r + best});
 }
 
 struct MeshCandidate {
@@ -206,10 +214,23 @@ void sphere_wall_contacts(const Vec3& center, double radius, const body::Wall& w
         using G = std::decay_t<decltype(g)>;
         if constexpr (std::is_same_v<G, body::PlaneWall>) plane_contact(center, radius, g, out);
         else if constexpr (std::is_same_v<G, body::RectangleWall>) rectangle_contact(center, radius, g, out);
-        else if constexpr (std::is_same_v<G, body::SolidBoxWall>) box_contact(center, radius, g, out);
+        else if constexpr (std::is_same_v<G, body::SolidBoxWall>) box_contact(center, radius, BoxFrame(g), out);
         else mesh_contact(center, radius, g, grid, out);
       },
       wall.geometry);
+}
+
+void spheres_wall_contacts(std::span<const Vec3> centers, std::span<const double> radii, const body::Wall& wall,
+                           const TriangleGrid* grid, std::vector<std::pair<std::uint32_t, WallHit>>& out) {
+  thread_local std::vector<WallHit> hits;
+  const auto* box = std::get_if<body::SolidBoxWall>(&wall.geometry);
+  const std::optional<BoxFrame> frame = box ? std::optional<BoxFrame>(*box) : std::nullopt;
+  for (std::uint32_t s = 0; s < centers.size(); ++s) {
+    hits.clear();
+    if (frame) box_contact(centers[s], radii[s], *frame, hits);
+    else sphere_wall_contacts(centers[s], radii[s], wall, grid, hits);
+    for (const WallHit& h : hits) out.emplace_back(s, h);
+  }
 }
 
 }  // namespace cordem::contact

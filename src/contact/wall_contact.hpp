@@ -7,6 +7,8 @@
 #include "core/types.hpp"
 
 #include <cstdint>
+#include <span>
+#include <utility>
 #include <vector>
 
 namespace cordem::contact {
@@ -38,5 +40,10 @@ class TriangleGrid {
 /// sharing that edge or vertex already has a face contact, and duplicates of the same edge or vertex are merged.
 void sphere_wall_contacts(const Vec3& center, double radius, const body::Wall& wall, const TriangleGrid* grid,
                           std::vector<WallHit>& out);
+
+/// The contacts of several spheres (a body's) with one wall, as (index into centers, hit) in sphere order: the same
+/// as sphere_wall_contacts sphere by sphere, with a box's rotation computed once.
+void spheres_wall_contacts(std::span<const Vec3> centers, std::span<const double> radii, const body::Wall& wall,
+                           const TriangleGrid* grid, std::vector<std::pair<std::uint32_t, WallHit>>& out);
 
 }  // namespace cordem::contact

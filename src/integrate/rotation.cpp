@@ -34,7 +34,16 @@ void free_rotor(int k, double inertia, double h, Quat4& q, Quat4& p) {
   if (inertia <= 0.0) return;
   const Quat4 pq = permute(k, q);
   const double phi = p.dot(pq) / (4.0 * inertia) * h;
-  const double c = std::cos(phi), s = std::sin(phi);
+  double c, s;
+  if (std::abs(phi) < 1e-2) {
+    // A step turns a body by far less than a centiradian: the series to phi^9 is exact in double precision
+    // (next terms below 1e-25) and several times cheaper than the library's sin and cos.
+    const double p2 = phi * phi;
+    c = 1.0 - p2 * (1.0 / 2 - p2 * (1.0 / 24 - p2 * (1.0 / 720 - p2 * (1.0 / 40320))));
+    s = phi * (1.0 - p2 * (1.0 / 6 - p2 * (1.0 / 120 - p2 * (1.0 / 5040 - p2 * (1.0 / 362880)))));
+  } else {
+    c = std::cos(phi), s = std::sin(phi);
+  }
   const Quat4 pp = permute(k, p);
   q = c * q + s * pq;
   p = c * p + s * pp;

@@ -123,6 +123,7 @@ void World::find_contacts() {
   std::sort(next_contacts_.begin(), next_contacts_.end(), [&](const Contact& a, const Contact& b) { return key(a) < key(b); });
 
   thread_local std::vector<contact::WallHit> hits;
+  thread_local std::vector<std::pair<std::uint32_t, contact::WallHit>> body_hits;
   const std::size_t first_wall_contact = next_contacts_.size();
   for (std::size_t w = 0; w < walls_.size(); ++w) {
     const contact::TriangleGrid* grid = wall_grids_[w].get();
@@ -137,18 +138,17 @@ void World::find_contacts() {
         contact::sphere_wall_contacts(bodies_.position[b], shape.bounding_radius, walls_[w], grid, hits);
         if (hits.empty()) continue;
       }
-      for (std::uint32_t s = first; s < first + count; ++s) {
-        hits.clear();
-        contact::sphere_wall_contacts(sphere_center_[s], sphere_radius_[s], walls_[w], grid, hits);
-        for (const auto& h : hits) {
-          Contact c;
-          c.sphere_a = s;
-          c.sphere_b = h.element;
-          c.wall = static_cast<std::int32_t>(w);
-          c.normal = h.normal;
-          c.overlap = h.overlap;
-          next_contacts_.push_back(c);
-        }
+      body_hits.clear();
+      contact::spheres_wall_contacts(std::span(sphere_center_).subspan(first, count),
+                                     std::span(sphere_radius_).subspan(first, count), walls_[w], grid, body_hits);
+      for (const auto& [s, h] : body_hits) {
+        Contact c;
+        c.sphere_a = first + s;
+        c.sphere_b = h.element;
+        c.wall = static_cast<std::int32_t>(w);
+        c.normal = h.normal;
+        c.overlap = h.overlap;
+        next_contacts_.push_back(c);
       }
     }
   }
@@ -178,8 +178,7 @@ void World::evaluate_contacts() {
     const double r = sphere_radius_[sphere];
     return bodies_.mass[body] * r * r * r / total;
   };
-#pragma omp parallel for schedule(static) num_threads(config_.threads) if (n > 256)
-  for (std::ptrdiff_t k = 0; k < n; ++k) {
+  const auto evaluate = [&](std::ptrdiff_t k) {
     Contact& c = contacts_[static_cast<std::size_t>(k)];
     const std::uint32_t ia = c.sphere_a;
     const std::uint32_t ba = sphere_body_[ia];
@@ -249,6 +248,13 @@ void World::evaluate_contacts() {
         break;
       }
     }
+  };
+  // Entering an OpenMP region costs more than a few dozen contacts: small scenes (the collision test) stay serial.
+  if (config_.threads > 1 && n > 256) {
+#pragma omp parallel for schedule(static) num_threads(config_.threads)
+    for (std::ptrdiff_t k = 0; k < n; ++k) evaluate(k);
+  } else {
+    for (std::ptrdiff_t k = 0; k < n; ++k) evaluate(k);
   }
 }
 
@@ -288,7 +294,8 @@ void World::first_half(std::size_t b) {
   if (config_.clump_integrator == contact::ClumpIntegrator::no_squish) {
     Quat4 q = to_quat4(bodies_.orientation[b]);
     Quat4& p = bodies_.rotor_momentum[b];
-    no_squish_kick(q, p, bodies_.orientation[b].conjugate() * bodies_.torque[b], 0.5 * dt);
+    // A zero torque (free flight) would add exactly zero: skipping it keeps the bits and a third of the cost.
+    if (!bodies_.torque[b].isZero(0.0)) no_squish_kick(q, p, bodies_.orientation[b].conjugate() * bodies_.torque[b], 0.5 * dt);
     no_squish_free_rotation(q, p, inertia, dt);
     q.normalize();
     bodies_.orientation[b] = to_quat(q);
@@ -310,6 +317,8 @@ void World::second_half(std::size_t b) {
     return;
   }
   if (config_.clump_integrator == contact::ClumpIntegrator::no_squish) {
+    // Without torque p is what first_half left, and so is the angular velocity computed from it.
+    if (bodies_.torque[b].isZero(0.0)) return;
     const Quat4 q = to_quat4(bodies_.orientation[b]);
     Quat4& p = bodies_.rotor_momentum[b];
     no_squish_kick(q, p, bodies_.orientation[b].conjugate() * bodies_.torque[b], 0.5 * dt);
