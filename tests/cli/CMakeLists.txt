@@ -30,7 +30,7 @@ if(CORDEM_HAVE_MPI)
     cordem_test_binary(cordem_cli_mpi_tests
       SOURCES mpi_test.cpp
       DEPS cordem_core nlohmann_json::nlohmann_json
-      LABELS "cli;mpi")
+      LABELS mpi)
     target_compile_definitions(cordem_cli_mpi_tests PRIVATE CORDEM_MPIEXEC="${MPIEXEC_EXECUTABLE}")
     add_dependencies(cordem_cli_mpi_tests cordem)
   endif()
