@@ -523,6 +523,51 @@ void write_collision_export(const CollisionTestResult& result, const std::filesy
   write_file_atomic(dir / "contacts.csv", contacts);
 }
 
+namespace {
+
+// The unperturbed rig is mirror-symmetric until the grains touch, so grain 1 alone, stopped just before it would
+// touch its mirror image, gives the impact of both at half the cost (the rig search runs several approaches).
+ImpactMeasurement mirrored_impact(const CollisionTestConfig& config) {
+  auto world = make_world(config);
+  add_platform(*world, config);
+  const Pose p1 = rig_start_pose(config, nullptr);
+  world->add_body(0, kGrainMaterial, p1.position, Vec3::Zero(), Quat(p1.rotation), Vec3::Zero(), 1);
+  world->initialize();
+  const geometry::ClumpTemplate& shape = *config.grain;
+  const auto spheres = static_cast<std::uint32_t>(shape.radius.size());
+  // Distance of the bounding sphere from the mirror plane x = 0 (the grain starts on the left plate, x < 0).
+  const auto plane_gap = [&] { return -(world->bodies().position[0].x() + shape.bounding_radius); };
+  const auto touches_mirror = [&] {
+    if (plane_gap() > 0.0) return false;
+    for (std::uint32_t i = 0; i < spheres; ++i)
+      for (std::uint32_t j = 0; j < spheres; ++j) {
+        const double reach = shape.radius[i] + shape.radius[j];
+        if ((world->sphere_center(i) - kMirror * world->sphere_center(j)).squaredNorm() < reach * reach) return true;
+      }
+    return false;
+  };
+  const double dt = world->config().time_step, give_up = world->time() + 3.0;
+  ImpactMeasurement before;
+  while (true) {
+    const Vec3 v = world->bodies().velocity[0];
+    before.v1 = v;
+    before.v2 = kMirror * v;
+    before.velocity = v.norm();
+    before.angle_deg = std::atan2(-v.z(), std::hypot(v.x(), v.y())) / kDeg;
+    before.time = world->time();
+    // The mirror image is no body of the world, so a fast-forward is bounded by the time to reach its plane.
+    const double gap = plane_gap(), speed = v.norm();
+    const double reach_time = gap > 0.0 ? 2.0 * gap / (speed + std::sqrt(speed * speed + 2.0 * kGravity * gap)) : 0.0;
+    world->advance(static_cast<std::uint64_t>(std::max(1.0, std::floor(reach_time / dt) - 16.0)));
+    if (touches_mirror()) return before;
+    if (world->time() > give_up)
+      throw std::runtime_error(fmt::format("the grains did not meet within 3 s (rig a = {} m, beta = {} deg)",
+                                           config.rig.a, config.rig.beta_deg));
+  }
+}
+
+}  // namespace
+
 RigGeometry solve_rig(const CollisionTestConfig& config) {
   const double th = config.impact_angle_deg * kDeg, v = config.impact_velocity;
   const double mu = config.materials.grain_plate.static_friction;
@@ -563,11 +608,11 @@ RigGeometry solve_rig(const CollisionTestConfig& config) {
   trial.rig_solved = true;
   for (int iter = 0; iter < 12; ++iter) {
     trial.rig = rig;
-    const Approach a = run_approach(trial);
-    const double dv = a.impact.velocity / v - 1.0, dth = a.impact.angle_deg - config.impact_angle_deg;
+    const ImpactMeasurement impact = mirrored_impact(trial);
+    const double dv = impact.velocity / v - 1.0, dth = impact.angle_deg - config.impact_angle_deg;
     if (std::abs(dv) < 0.004 && std::abs(dth) < 0.2) return rig;
     rig.beta_deg -= dth;
-    rig.a *= std::pow(v / a.impact.velocity, 2.0);
+    rig.a *= std::pow(v / impact.velocity, 2.0);
     if (rig.beta_deg < beta_min || rig.beta_deg > 85 || !(rig.a > 0))
       throw InputError("--angle", 0, "", fmt::format("{} deg at {} m/s: the rig search left the reachable range "
                                                      "(beta {:.2f} deg, a {:.1f} mm)", config.impact_angle_deg, v,
