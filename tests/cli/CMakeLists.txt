@@ -19,6 +19,11 @@ cordem_test_binary(cordem_cli_analyze_tests
   DEPS cordem_analysis nlohmann_json::nlohmann_json
   LABELS cli)
 add_dependencies(cordem_cli_analyze_tests cordem)
+cordem_test_binary(cordem_cli_reliability_tests
+  SOURCES reliability_test.cpp
+  DEPS cordem_core nlohmann_json::nlohmann_json
+  LABELS cli)
+add_dependencies(cordem_cli_reliability_tests cordem)
 cordem_test_binary(cordem_cli_sweep_tests
   SOURCES sweep_test.cpp
   DEPS cordem_core nlohmann_json::nlohmann_json fmt::fmt

@@ -8,7 +8,6 @@
 
 #include <csignal>
 #include <chrono>
-#include <fcntl.h>
 #include <sys/wait.h>
 #include <thread>
 #include <unistd.h>
@@ -140,20 +139,6 @@ TEST(CalibrateCli, JobsOneAndTwoGiveByteIdenticalOutputs) {
     EXPECT_EQ(timing(dir / (method + "2"))["jobs"], 2);
     EXPECT_NE(slurp(dir / (method + "1") / "calibration.csv").find(",ok,"), std::string::npos);
   }
-}
-
-// Starts cordem in the background with stdout and stderr discarded; returns its pid.
-pid_t spawn_cordem(const std::string& args) {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const int null = ::open("/dev/null", O_WRONLY);
-    ::dup2(null, 1);
-    ::dup2(null, 2);
-    const std::string cmd = "exec " + cordem_binary().string() + " " + args;
-    ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  return pid;
 }
 
 TEST(CalibrateCli, KilledCampaignResumesToByteIdenticalOutputsRunningOnlyWhatWasMissing) {

@@ -3,6 +3,10 @@
 // Test helper: runs the cordem executable (or any shell command) and captures output and exit status.
 #pragma once
 
+#include <fcntl.h>
+#include <sys/types.h>
+#include <unistd.h>
+
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -57,5 +61,20 @@ inline CommandResult run_shell(const std::string& command) {
 
 /// Runs cordem with the given argument string (already shell-quoted where needed).
 inline CommandResult run_cordem(const std::string& args) { return run_shell(cordem_binary().string() + " " + args); }
+
+/// Starts cordem in the background with stdout and stderr discarded; returns its pid (the shell execs cordem, so
+/// signals sent to the pid reach cordem itself). Reap it with waitpid.
+inline pid_t spawn_cordem(const std::string& args) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int null = ::open("/dev/null", O_WRONLY);
+    ::dup2(null, 1);
+    ::dup2(null, 2);
+    const std::string cmd = "exec " + cordem_binary().string() + " " + args;
+    ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  return pid;
+}
 
 }  // namespace cordem::testing

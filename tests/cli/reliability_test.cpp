@@ -1,0 +1,177 @@
+// SPDX-License-Identifier: MIT
+// SPDX-FileCopyrightText: cordem developers
+// Issue 8 at the level of the command: campaign outputs that do not depend on --jobs (1, 2, 4) with the DEM
+// model, and a campaign killed with SIGKILL again and again that still ends byte-identical, never leaving a
+// partial file under a final name.
+#include "support/run_command.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <csignal>
+#include <functional>
+#include <map>
+#include <thread>
+
+namespace cordem::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path write(const fs::path& p, const std::string& text) {
+  std::ofstream(p, std::ios::binary) << text;
+  return p;
+}
+
+std::string campaign(const fs::path& conditions, const std::string& model, const fs::path& out, int jobs,
+                     const std::string& extra = "") {
+  return "calibrate --conditions " + conditions.string() + " --model " + model +
+         " --golden-iterations 1 --sweep-points 3 --progress none --bootstrap 50 --jobs " + std::to_string(jobs) +
+         " --out " + out.string() + " " + extra;
+}
+
+// write_file_atomic's temporaries carry ".tmp." in their name; everything else is under its final name.
+bool is_temporary(const fs::path& p) { return p.filename().string().find(".tmp.") != std::string::npos; }
+
+/// Every file under a final name, by path relative to dir.
+std::map<std::string, std::string> final_files(const fs::path& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file() && !is_temporary(e.path()))
+      files[fs::relative(e.path(), dir).string()] = slurp(e.path());
+  return files;
+}
+
+// timing.json holds wall times and what this invocation computed: the one output allowed to differ.
+constexpr const char* kTiming = "timing.json";
+
+void expect_same_results(const std::map<std::string, std::string>& expected,
+                         const std::map<std::string, std::string>& actual, const std::string& what) {
+  for (const auto& [name, content] : expected) {
+    if (name == kTiming) continue;
+    const auto found = actual.find(name);
+    if (found == actual.end()) {
+      ADD_FAILURE() << what << ": " << name << " is missing";
+      continue;
+    }
+    EXPECT_TRUE(found->second == content) << what << ": " << name << " differs";
+  }
+  for (const auto& [name, content] : actual)
+    EXPECT_TRUE(expected.count(name)) << what << ": unexpected file " << name;
+}
+
+TEST(CampaignDeterminism, DemModelOutputsAreByteIdenticalForOneTwoAndFourJobs) {
+  const auto dir = scratch_dir("CampaignDeterminism.Dem");
+  const auto conditions = write(dir / "conditions.csv",
+                                "impact_angle_deg,impact_velocity_m_s,kinematic_cor_mean,kinematic_cor_stdev\n"
+                                "60,0.9,0.438,0.039\n40,0.9,0.304,0.032\n");
+  std::map<std::string, std::string> reference;
+  for (const int jobs : {1, 2, 4}) {
+    const fs::path out = dir / ("jobs" + std::to_string(jobs));
+    const auto r = run_cordem(campaign(conditions, "dem:mode=direct", out, jobs, "--repeats 2"));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto files = final_files(out);
+    const auto timing = nlohmann::json::parse(files.at(kTiming));
+    EXPECT_EQ(timing["jobs"], jobs);
+    EXPECT_EQ(timing["simulations_from_journal"], 0);
+    if (jobs == 1) {
+      reference = files;
+      // Real simulations ran: the trace holds DEM step counts, not the synthetic models' placeholders.
+      ASSERT_GT(timing["simulations_run"].get<long>(), 10);
+      ASSERT_TRUE(files.count("calibration.csv") && files.count("trace.csv") && files.count("summary.json"));
+    } else {
+      expect_same_results(reference, files, std::to_string(jobs) + " jobs");
+    }
+  }
+}
+
+// Checks, right after a kill, that every file under a final name is complete: the bytes of the uninterrupted run
+// (journal entries and manifest included: their names and contents depend only on the inputs), or for timing.json
+// a whole JSON document.
+void expect_no_partial_file(const fs::path& out, const std::map<std::string, std::string>& reference,
+                            const std::string& when) {
+  for (const auto& [name, content] : final_files(out)) {
+    if (name == kTiming) {
+      EXPECT_TRUE(nlohmann::json::accept(content)) << when << ": " << name << " is not whole";
+      continue;
+    }
+    const auto expected = reference.find(name);
+    if (expected == reference.end()) {
+      ADD_FAILURE() << when << ": unexpected file " << name;
+    } else {
+      EXPECT_TRUE(content == expected->second) << when << ": " << name << " is partial or wrong (" << content.size()
+                                               << " of " << expected->second.size() << " bytes)";
+    }
+  }
+}
+
+long journal_entries(const fs::path& out) {
+  long n = 0;
+  if (!fs::exists(out / "journal")) return 0;
+  for (const auto& e : fs::directory_iterator(out / "journal"))
+    if (e.path().extension() == ".sim" && !is_temporary(e.path())) ++n;
+  return n;
+}
+
+TEST(KillAndResume, CampaignKilledAtManyPointsEndsByteIdenticalAndNeverLeavesAPartialFile) {
+  const auto dir = scratch_dir("KillAndResume.Campaign");
+  const auto conditions = write(dir / "conditions.csv",
+                                "impact_angle_deg,impact_velocity_m_s,kinematic_cor_mean,kinematic_cor_stdev\n"
+                                "60,0.9,0.438,0.039\n40,0.9,0.304,0.032\n");
+  // delay_ms makes each simulation last long enough for the kills to land part-way; it is not in the results.
+  const std::string model = "synthetic-quadratic:noise=0.01,delay_ms=25";
+  const std::string extra = "--repeats 3";
+  const auto done = run_cordem(campaign(conditions, model, dir / "reference", 2, extra));
+  ASSERT_EQ(done.exit_code, 0) << done.err;
+  const auto reference = final_files(dir / "reference");
+  const long total = nlohmann::json::parse(reference.at(kTiming))["simulations_run"].get<long>();
+  ASSERT_EQ(total, 33);
+
+  // Each kill point is a condition on what the running campaign has written so far.
+  const fs::path out = dir / "killed";
+  struct KillPoint {
+    std::string name;
+    std::function<bool()> reached;
+  };
+  const auto entries_at_least = [&](long n) { return [&out, n] { return journal_entries(out) >= n; }; };
+  const std::vector<KillPoint> kill_points = {
+      {"the first journal entry", entries_at_least(1)},
+      {"2 entries", entries_at_least(2)},
+      {"8 entries", entries_at_least(8)},
+      {"17 entries", entries_at_least(17)},
+      {"26 entries", entries_at_least(26)},
+      {"32 entries", entries_at_least(32)},
+      {"the first final output", [&] { return fs::exists(out / "calibration.csv"); }},
+  };
+  int killed_running = 0;
+  for (const KillPoint& point : kill_points) {
+    const pid_t pid = spawn_cordem(campaign(conditions, model, out, 2, extra));
+    ASSERT_GT(pid, 0);
+    int status = 0;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    bool exited = false;
+    while (!point.reached() && std::chrono::steady_clock::now() < deadline) {
+      if (::waitpid(pid, &status, WNOHANG) == pid) {
+        exited = true;
+        break;
+      }
+      std::this_thread::sleep_for(std::chrono::microseconds(500));
+    }
+    if (!exited) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, &status, 0);
+    }
+    if (WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) ++killed_running;
+    expect_no_partial_file(out, reference, "killed at " + point.name);
+  }
+  // The points before the outputs are written fall inside the simulations, whatever the machine's speed.
+  EXPECT_GE(killed_running, 5);
+
+  const auto resumed = run_cordem(campaign(conditions, model, out, 2, extra));
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  expect_same_results(reference, final_files(out), "after the last resume");
+}
+
+}  // namespace
+}  // namespace cordem::testing
