@@ -21,6 +21,23 @@
 
 namespace cordem::integrate {
 
+namespace {
+// Runs f(0..n) on `threads` OpenMP threads when there is enough work to pay for entering a parallel region
+// (each index writes only its own data, so results do not depend on the thread count), else serially.
+template <class F>
+void parallel_for(int threads, std::size_t n, std::size_t serial_below, F&& f) {
+  const auto count = static_cast<std::ptrdiff_t>(n);
+  if (threads > 1 && n >= serial_below) {
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (std::ptrdiff_t i = 0; i < count; ++i) f(static_cast<std::size_t>(i));
+  } else {
+    for (std::ptrdiff_t i = 0; i < count; ++i) f(static_cast<std::size_t>(i));
+  }
+}
+constexpr std::size_t kParallelContacts = 256;
+constexpr std::size_t kParallelBodies = 1024;
+}  // namespace
+
 World::World(WorldConfig config, std::vector<body::Material> materials, body::PairTable pairs,
              std::vector<body::Shape> shapes)
     : config_(std::move(config)), materials_(std::move(materials)), pairs_(std::move(pairs)), shapes_(std::move(shapes)) {}
@@ -66,17 +83,17 @@ void World::initialize() {
 }
 
 void World::update_spheres() {
-  for (std::size_t b = 0; b < bodies_.size(); ++b) {
+  parallel_for(config_.threads, bodies_.size(), kParallelBodies, [&](std::size_t b) {
     const body::Shape& s = shapes_[bodies_.shape[b]];
     const std::uint32_t first = body_first_sphere_[b];
     if (s.radius.size() == 1 && s.local_center[0].isZero()) {
       sphere_center_[first] = bodies_.position[b];
-      continue;
+      return;
     }
     const Mat3 r = bodies_.orientation[b].toRotationMatrix();
     for (std::size_t k = 0; k < s.radius.size(); ++k)
       sphere_center_[first + k] = bodies_.position[b] + r * s.local_center[k];
-  }
+  });
 }
 
 void World::add_sphere_pairs(std::uint32_t bi, std::uint32_t bj) {
@@ -250,12 +267,8 @@ void World::evaluate_contacts() {
     }
   };
   // Entering an OpenMP region costs more than a few dozen contacts: small scenes (the collision test) stay serial.
-  if (config_.threads > 1 && n > 256) {
-#pragma omp parallel for schedule(static) num_threads(config_.threads)
-    for (std::ptrdiff_t k = 0; k < n; ++k) evaluate(k);
-  } else {
-    for (std::ptrdiff_t k = 0; k < n; ++k) evaluate(k);
-  }
+  parallel_for(config_.threads, static_cast<std::size_t>(n), kParallelContacts,
+               [&](std::size_t k) { evaluate(static_cast<std::ptrdiff_t>(k)); });
 }
 
 void World::compute_forces() {
@@ -332,12 +345,14 @@ void World::second_half(std::size_t b) {
 
 void World::step() {
   if (!initialized_) initialize();
-  for (std::size_t b = 0; b < bodies_.size(); ++b)
+  parallel_for(config_.threads, bodies_.size(), kParallelBodies, [&](std::size_t b) {
     if (!bodies_.fixed[b]) first_half(b);
+  });
   update_spheres();
   compute_forces();
-  for (std::size_t b = 0; b < bodies_.size(); ++b)
+  parallel_for(config_.threads, bodies_.size(), kParallelBodies, [&](std::size_t b) {
     if (!bodies_.fixed[b]) second_half(b);
+  });
   ++steps_;
   ++steps_taken_;
   // time = steps * dt rather than accumulated sums, so long runs and restarts agree exactly.
