@@ -10,6 +10,8 @@
 
 #include <fmt/format.h>
 
+#include <charconv>
+#include <cmath>
 #include <future>
 #include <map>
 #include <mutex>
@@ -103,7 +105,13 @@ calibrate::ForwardModelInfo make_dem_model(const calibrate::ModelContext& ctx) {
       return value == "1";
     };
     if (key == "mode" && (value == "rig" || value == "direct")) mode = value;
-    else if (key == "b_mm") base.rig.b = std::stod(value) * 1e-3;
+    else if (key == "b_mm") {
+      double b_mm = 0;
+      const auto [end, ec] = std::from_chars(value.data(), value.data() + value.size(), b_mm);
+      if (ec != std::errc() || end != value.data() + value.size() || !(b_mm > 0) || !std::isfinite(b_mm))
+        throw InputError("--model", 0, key, "expected a positive number of millimetres, got '" + value + "'");
+      base.rig.b = b_mm * 1e-3;
+    }
     else if (key == "reuse") reuse = flag();
     else if (key == "fast_forward") base.fast_forward = flag();
     else throw InputError("--model", 0, key, "unknown dem option (known: mode=rig|direct, b_mm=..., reuse=0|1, fast_forward=0|1)");
