@@ -27,6 +27,15 @@ scene::CollisionTestConfig paper_config(double angle, double velocity) {
   return c;
 }
 
+// The rig at 60 deg, 0.9 m/s with a and beta given (no rig search).
+scene::CollisionTestConfig fixed_rig_config() {
+  auto c = paper_config(60, 0.9);
+  c.rig.a = 0.03;
+  c.rig.beta_deg = 50;
+  c.rig_solved = true;
+  return c;
+}
+
 TEST(CollisionRig, ReachesEveryPaperConditionWithin2PercentAnd1Degree) {
   for (const auto& cond : calibrate::parse_conditions(calibrate::read_conditions_file(""))) {
     auto c = paper_config(cond.impact_angle_deg, cond.impact_velocity_m_s);
@@ -39,10 +48,7 @@ TEST(CollisionRig, ReachesEveryPaperConditionWithin2PercentAnd1Degree) {
 }
 
 TEST(CollisionRig, UnperturbedGrainsAreMirrorImagesBeforeContact) {
-  auto c = paper_config(60, 0.9);
-  c.rig.a = 0.03;
-  c.rig.beta_deg = 50;
-  c.rig_solved = true;
+  const auto c = fixed_rig_config();
   const auto a = scene::run_approach(c);
   const auto& b = a.state.bodies;
   const Vec3 m(-1, 1, 1);
@@ -129,19 +135,10 @@ TEST(ApproachReuse, DirectModeEqualsAFullRunBitForBit) {
   expect_reuse_equals_full_run(c);
 }
 
-TEST(ApproachReuse, RigModeEqualsAFullRunBitForBit) {
-  auto c = paper_config(60, 0.9);
-  c.rig.a = 0.03;
-  c.rig.beta_deg = 50;
-  c.rig_solved = true;
-  expect_reuse_equals_full_run(c);
-}
+TEST(ApproachReuse, RigModeEqualsAFullRunBitForBit) { expect_reuse_equals_full_run(fixed_rig_config()); }
 
 TEST(ApproachReuse, FastForwardGivesTheSameRigCollisionInFewerSteps) {
-  auto c = paper_config(60, 0.9);
-  c.rig.a = 0.03;
-  c.rig.beta_deg = 50;
-  c.rig_solved = true;
+  auto c = fixed_rig_config();
   const auto on = scene::run_collision_test(c);
   c.fast_forward = false;
   const auto off = scene::run_collision_test(c);
