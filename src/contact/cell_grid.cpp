@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace cordem::contact {
 
@@ -27,7 +28,12 @@ void CellGrid::build(const std::vector<Vec3>& centers, double cell_size) {
     return;
   }
   Vec3 lo = centers.front(), hi = lo;
-  for (const Vec3& c : centers) lo = lo.cwiseMin(c), hi = hi.cwiseMax(c);
+  for (const Vec3& c : centers) {
+    // A NaN or infinite position has no cell (and would make the grid's sizing loop endless).
+    if (!c.allFinite())
+      throw std::domain_error("broad phase: a body position is not finite (NaN or infinite); the state has diverged");
+    lo = lo.cwiseMin(c), hi = hi.cwiseMax(c);
+  }
   // A few scattered spheres over a huge box would make a huge grid: coarsen cells past ~8 per sphere.
   const double cell_limit = 8.0 * static_cast<double>(n) + 64.0;
   for (;;) {

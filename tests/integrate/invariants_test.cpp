@@ -73,10 +73,18 @@ TEST(Invariants, NaNTorqueIsReported) {
   EXPECT_NE(violation(world).find("body 1 (id 12): torque is not finite"), std::string::npos) << violation(world);
 }
 
+// A NaN velocity makes the position NaN in the first half-step; the broad phase refuses it in every build.
+TEST(Invariants, MovingBodyWithANaNVelocityIsAnErrorNotAHang) {
+  auto world = resting_pair();
+  world.step();
+  world.bodies().velocity[1].x() = kNaN;
+  EXPECT_THROW(world.step(), std::domain_error);
+}
+
 #ifdef CORDEM_VALIDATE
 // In validating builds World::step runs the checks itself. The NaN goes into a fixed body's velocity: that body does
-// not move, so the NaN reaches the contact forces of this step without first making a position NaN (a NaN position
-// is not caught before the broad phase of the next step, which it stalls).
+// not move, so the NaN reaches the contact forces of this step without first making a position NaN (the broad
+// phase refuses a NaN position in every build: MovingBodyWithANaNVelocityIsAnErrorNotAHang).
 TEST(Invariants, StepThrowsOnANaNVelocityInjectedThroughBodies) {
   auto world = resting_pair();
   world.step();
