@@ -21,7 +21,13 @@ run_asan() {
   cmake --preset asan
   cmake --build --preset asan -j "$JOBS"
   # The slow rig solves take hours under the sanitizers; they run in the normal build (make test).
-  ctest --preset asan -LE slow -j "$JOBS" "$@"
+  ctest --preset asan -LE 'slow|mpi' -j "$JOBS" "$@"
+  # Open MPI 4.1 leaves allocations of its own (some from components it has already unloaded, so they cannot be
+  # suppressed by name) at exit, which LeakSanitizer reports: the MPI tests run with every check but that one.
+  if ctest --test-dir build-asan -N -L mpi | grep -q "Total Tests: [1-9]"; then
+    ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:strict_string_checks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+      ctest --test-dir build-asan -L mpi --output-on-failure --timeout 1200 "$@"
+  fi
 }
 
 run_fuzz() {
