@@ -18,6 +18,9 @@ long integer(const CsvTable& t, std::size_t row, std::size_t col) {
   const double v = t.number(row, col);
   if (v != std::floor(v))
     throw InputError(t.source(), t.line_of(row), t.header()[col], fmt::format("'{}' is not an integer", t.cell(row, col)));
+  // Beyond 2^53 doubles skip integers, and beyond long's range the conversion is undefined (found by fuzzing).
+  if (std::abs(v) > 9007199254740992.0)
+    throw InputError(t.source(), t.line_of(row), t.header()[col], fmt::format("'{}' is out of range", t.cell(row, col)));
   return static_cast<long>(v);
 }
 
