@@ -141,7 +141,6 @@ void World::find_contacts() {
 
   thread_local std::vector<contact::WallHit> hits;
   thread_local std::vector<std::pair<std::uint32_t, contact::WallHit>> body_hits;
-  const std::size_t first_wall_contact = next_contacts_.size();
   for (std::size_t w = 0; w < walls_.size(); ++w) {
     const contact::TriangleGrid* grid = wall_grids_[w].get();
     for (std::uint32_t b = 0; b < bodies_.size(); ++b) {
@@ -170,7 +169,6 @@ void World::find_contacts() {
     }
   }
   // Wall contacts come out ordered by (wall, sphere, element) already, which is the key order.
-  (void)first_wall_contact;
 
   // Carry histories over: both lists are sorted by the same key, so one merge pass suffices.
   std::size_t old = 0;
