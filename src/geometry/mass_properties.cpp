@@ -32,7 +32,7 @@ namespace {
 // Points per θ sub-interval. Each piece's integrand is analytic after the cosine substitution; with
 // the adaptive bisection below, results are invariant under rotation of the input to ~1e-14.
 constexpr int kGaussPoints = 16;
-// Bisection stops when two halves agree with the whole piece to this (relative to r³, r³ L, r³ L²).
+// Bisection stops when two halves agree with the whole piece to this (absolute, on the unit sphere).
 constexpr double kPieceTolerance = 1e-14;
 constexpr int kMaxBisections = 12;
 
@@ -218,22 +218,44 @@ std::vector<double> breakpoints(const std::vector<Cap>& caps) {
   return b;
 }
 
-// Integrals over the exposed surface of one sphere (centre relative to the reference origin).
-struct Moments {
-  double volume = 0;
-  Vec3 first = Vec3::Zero();
-  Mat3 second = Mat3::Zero();
+// Integrals over the exposed part of the unit sphere of the monomials n^α, |α| ≤ 3 (dA = sinθ dθ dφ).
+// They do not depend on where the sphere is, so the quadrature's stopping rule does not either: a
+// sphere far from the reference origin would otherwise drown its own increments in the rounding of
+// ctr·n terms and bisect to full depth without ever converging.
+struct SurfaceMoments {
+  double n0 = 0;
+  Vec3 n1 = Vec3::Zero();
+  Mat3 n2 = Mat3::Zero();
+  std::array<Mat3, 3> n3{Mat3::Zero(), Mat3::Zero(), Mat3::Zero()};  // n3[a](j, k) = ∫ n_a n_j n_k
 };
 
-// The surface integrand of one latitude θ, integrated over the exposed arcs in φ.
-void add_latitude(const Vec3& ctr, double r, const std::vector<Cap>& caps, double theta, double weight,
-                  std::vector<std::array<double, 2>>& covered, Moments& out) {
+SurfaceMoments sum(const SurfaceMoments& a, const SurfaceMoments& b) {
+  SurfaceMoments s;
+  s.n0 = a.n0 + b.n0;
+  s.n1 = a.n1 + b.n1;
+  s.n2 = a.n2 + b.n2;
+  for (std::size_t i = 0; i < 3; ++i) s.n3[i] = a.n3[i] + b.n3[i];
+  return s;
+}
+
+// Largest difference of two estimates; every monomial integral is at most 4π.
+double difference(const SurfaceMoments& a, const SurfaceMoments& b) {
+  double d = std::abs(a.n0 - b.n0);
+  d = std::max(d, (a.n1 - b.n1).cwiseAbs().maxCoeff());
+  d = std::max(d, (a.n2 - b.n2).cwiseAbs().maxCoeff());
+  for (std::size_t i = 0; i < 3; ++i) d = std::max(d, (a.n3[i] - b.n3[i]).cwiseAbs().maxCoeff());
+  return d;
+}
+
+// The monomial integrals of one latitude θ over its exposed arcs, times the quadrature weight.
+void add_latitude(const std::vector<Cap>& caps, double theta, double weight,
+                  std::vector<std::array<double, 2>>& covered, SurfaceMoments& out) {
   const double st = std::sin(theta);
   const double ct = std::cos(theta);
   ArcMoments m{};
   if (!exposed_arc_moments(caps, st, ct, covered, m)) return;
 
-  // ∫ over the exposed arcs of the monomial n_x^i n_y^j n_z^k, n = (sθ cφ, sθ sφ, cθ).
+  // n = (sθ cφ, sθ sφ, cθ): a monomial with e_x, e_y, e_z factors is sθ^(e_x+e_y) cθ^e_z m[e_x][e_y].
   const std::array<double, 4> sp{1.0, st, st * st, st * st * st};
   const std::array<double, 4> cp{1.0, ct, ct * ct, ct * ct * ct};
   auto mono_of = [&](std::initializer_list<int> axes) {
@@ -241,89 +263,82 @@ void add_latitude(const Vec3& ctr, double r, const std::vector<Cap>& caps, doubl
     for (int a : axes) ++e[static_cast<std::size_t>(a)];
     return sp[e[0] + e[1]] * cp[e[2]] * m[e[0]][e[1]];
   };
-  const double n0 = m[0][0];
-  Vec3 n1;
-  Mat3 n2;
-  for (int a = 0; a < 3; ++a) n1[a] = mono_of({a});
-  for (int a = 0; a < 3; ++a)
-    for (int c = 0; c < 3; ++c) n2(a, c) = mono_of({a, c});
-  // n3c(j,k) = Σ_a ctr_a ∫ n_j n_k n_a.
-  Mat3 n3c = Mat3::Zero();
-  for (int j = 0; j < 3; ++j)
-    for (int k = 0; k < 3; ++k)
-      for (int a = 0; a < 3; ++a) n3c(j, k) += ctr[a] * mono_of({j, k, a});
-
-  // x = ctr + r n, x·n = r + ctr·n, dA = r² sinθ dθ dφ.
-  const double area = weight * r * r * st;
-  const double xn = r * n0 + ctr.dot(n1);  // ∫ x·n
-  const Vec3 v = r * n1 + n2 * ctr;         // ∫ n (x·n)
-  const Vec3 x_xn = ctr * xn + r * v;       // ∫ x (x·n)
-  // ∫ x xᵀ (x·n) = ctr ctrᵀ xn + r (ctr vᵀ + v ctrᵀ) + r² ∫ n nᵀ (x·n), the last being r n2 + n3c.
-  const Mat3 xx_xn =
-      ctr * ctr.transpose() * xn + r * (ctr * v.transpose() + v * ctr.transpose()) + r * r * (r * n2 + n3c);
-  out.volume += area * xn / 3.0;
-  out.first += area * x_xn / 4.0;
-  out.second += area * xx_xn / 5.0;
+  const double w = weight * st;
+  out.n0 += w * m[0][0];
+  for (int a = 0; a < 3; ++a) {
+    out.n1[a] += w * mono_of({a});
+    for (int j = 0; j < 3; ++j) {
+      out.n2(a, j) += w * mono_of({a, j});
+      for (int k = 0; k < 3; ++k) out.n3[static_cast<std::size_t>(a)](j, k) += w * mono_of({a, j, k});
+    }
+  }
 }
 
 // Gauss-Legendre over θ ∈ [lo, hi] after θ = mid - half cos t, t ∈ [0, π] (dθ = half sin t dt).
-Moments integrate_piece(const Vec3& ctr, double r, const std::vector<Cap>& caps, double lo, double hi,
-                        std::vector<std::array<double, 2>>& covered) {
+SurfaceMoments integrate_piece(const std::vector<Cap>& caps, double lo, double hi,
+                               std::vector<std::array<double, 2>>& covered) {
   const GaussRule& rule = gauss_rule();
   const double mid = 0.5 * (lo + hi);
   const double half = 0.5 * (hi - lo);
-  Moments out;
+  SurfaceMoments out;
   for (std::size_t q = 0; q < rule.node.size(); ++q) {
     const double t = 0.5 * kPi * (rule.node[q] + 1.0);
     const double weight = 0.5 * kPi * rule.weight[q] * half * std::sin(t);
-    add_latitude(ctr, r, caps, mid - half * std::cos(t), weight, covered, out);
+    add_latitude(caps, mid - half * std::cos(t), weight, covered, out);
   }
   return out;
 }
 
-// Largest difference of two estimates, each component relative to its natural scale for this sphere.
-double scaled_difference(const Moments& a, const Moments& b, double r, double extent) {
-  const double v = r * r * r;
-  double d = std::abs(a.volume - b.volume) / v;
-  d = std::max(d, (a.first - b.first).cwiseAbs().maxCoeff() / (v * extent));
-  d = std::max(d, (a.second - b.second).cwiseAbs().maxCoeff() / (v * extent * extent));
-  return d;
-}
-
-Moments sum(const Moments& a, const Moments& b) {
-  Moments s;
-  s.volume = a.volume + b.volume;
-  s.first = a.first + b.first;
-  s.second = a.second + b.second;
-  return s;
-}
-
 // Each piece is analytic inside, but a breakpoint just outside it (two crossings a hair apart) leaves
 // a near-singularity that slows a fixed rule; bisect until the halves agree with the whole.
-Moments integrate_adaptive(const Vec3& ctr, double r, const std::vector<Cap>& caps, double lo, double hi,
-                           const Moments& whole, int depth, double extent,
-                           std::vector<std::array<double, 2>>& covered) {
+SurfaceMoments integrate_adaptive(const std::vector<Cap>& caps, double lo, double hi, const SurfaceMoments& whole,
+                                  int depth, std::vector<std::array<double, 2>>& covered) {
   const double mid = 0.5 * (lo + hi);
-  const Moments left = integrate_piece(ctr, r, caps, lo, mid, covered);
-  const Moments right = integrate_piece(ctr, r, caps, mid, hi, covered);
-  const Moments both = sum(left, right);
-  if (depth >= kMaxBisections || scaled_difference(both, whole, r, extent) < kPieceTolerance) return both;
-  return sum(integrate_adaptive(ctr, r, caps, lo, mid, left, depth + 1, extent, covered),
-             integrate_adaptive(ctr, r, caps, mid, hi, right, depth + 1, extent, covered));
+  const SurfaceMoments left = integrate_piece(caps, lo, mid, covered);
+  const SurfaceMoments right = integrate_piece(caps, mid, hi, covered);
+  const SurfaceMoments both = sum(left, right);
+  if (depth >= kMaxBisections || difference(both, whole) < kPieceTolerance) return both;
+  return sum(integrate_adaptive(caps, lo, mid, left, depth + 1, covered),
+             integrate_adaptive(caps, mid, hi, right, depth + 1, covered));
 }
 
-void integrate_sphere(const Vec3& ctr, double r, const std::vector<Cap>& caps, Moments& out) {
+SurfaceMoments exposed_surface_moments(const std::vector<Cap>& caps) {
   const std::vector<double> b = breakpoints(caps);
   std::vector<std::array<double, 2>> covered;
   covered.reserve(2 * caps.size());
-  const double extent = ctr.norm() + r;
+  SurfaceMoments out;
   for (std::size_t piece = 0; piece + 1 < b.size(); ++piece) {
     const double lo = b[piece];
     const double hi = b[piece + 1];
     if (!(hi > lo)) continue;
-    const Moments whole = integrate_piece(ctr, r, caps, lo, hi, covered);
-    out = sum(out, integrate_adaptive(ctr, r, caps, lo, hi, whole, 0, extent, covered));
+    const SurfaceMoments whole = integrate_piece(caps, lo, hi, covered);
+    out = sum(out, integrate_adaptive(caps, lo, hi, whole, 0, covered));
   }
+  return out;
+}
+
+// Volume integrals of the union, as surface integrals about the reference origin.
+struct Moments {
+  double volume = 0;
+  Vec3 first = Vec3::Zero();
+  Mat3 second = Mat3::Zero();
+};
+
+// Adds one sphere's share of the divergence-theorem integrals: on its surface x = ctr + r n,
+// x·n = r + ctr·n and dA = r² dΩ, which makes every integrand a polynomial in n of degree ≤ 3.
+void add_sphere(const Vec3& ctr, double r, const SurfaceMoments& s, Moments& out) {
+  Mat3 n3c = Mat3::Zero();  // n3c(j, k) = Σ_a ctr_a ∫ n_a n_j n_k
+  for (std::size_t a = 0; a < 3; ++a) n3c += ctr[static_cast<Eigen::Index>(a)] * s.n3[a];
+  const double area = r * r;
+  const double xn = r * s.n0 + ctr.dot(s.n1);  // ∫ x·n
+  const Vec3 v = r * s.n1 + s.n2 * ctr;         // ∫ n (x·n)
+  const Vec3 x_xn = ctr * xn + r * v;           // ∫ x (x·n)
+  // ∫ x xᵀ (x·n) = ctr ctrᵀ xn + r (ctr vᵀ + v ctrᵀ) + r² ∫ n nᵀ (x·n), the last being r n2 + n3c.
+  const Mat3 xx_xn =
+      ctr * ctr.transpose() * xn + r * (ctr * v.transpose() + v * ctr.transpose()) + r * r * (r * s.n2 + n3c);
+  out.volume += area * xn / 3.0;
+  out.first += area * x_xn / 4.0;
+  out.second += area * xx_xn / 5.0;
 }
 
 void validate(std::span<const Vec3> centers, std::span<const double> radii) {
@@ -336,6 +351,23 @@ void validate(std::span<const Vec3> centers, std::span<const double> radii) {
     if (!std::isfinite(radii[i]) || !(radii[i] > 0.0))
       throw std::invalid_argument(fmt::format("sphere {}: radius {} is not positive and finite", i, radii[i]));
   }
+  // The surface integrals carry terms of size r² |x| that cancel in the sum, so the relative error
+  // grows like ε · span / r: at a million radii it is ~1e-10, beyond that the result means little
+  // (and such a layout is a unit mix-up far more often than a grain).
+  constexpr double kMaxSpanInRadii = 1e6;
+  Vec3 lo = centers[0];
+  Vec3 hi = centers[0];
+  for (const Vec3& c : centers) {
+    lo = lo.cwiseMin(c);
+    hi = hi.cwiseMax(c);
+  }
+  const double span = (hi - lo).norm();
+  const double smallest = *std::min_element(radii.begin(), radii.end());
+  if (span > kMaxSpanInRadii * smallest)
+    throw std::invalid_argument(fmt::format(
+        "sphere centres span {:g} but the smallest radius is {:g}: more than {:g} radii apart, the mass "
+        "properties would lose their precision (mixed length units?)",
+        span, smallest, kMaxSpanInRadii));
 }
 
 }  // namespace
@@ -388,7 +420,7 @@ MassProperties union_of_spheres(std::span<const Vec3> centers, std::span<const d
       caps.push_back(cap);
     }
     drop_nested_caps(caps);
-    integrate_sphere(c[i], radii[i], caps, total);
+    add_sphere(c[i], radii[i], exposed_surface_moments(caps), total);
   }
 
   MassProperties out;

@@ -18,7 +18,8 @@ struct MassProperties {
 
 /// Mass properties of the union of spheres (overlaps counted once), to near machine precision.
 /// Throws std::invalid_argument for an empty list, mismatched sizes, a radius that is not
-/// positive and finite, or a centre that is not finite.
+/// positive and finite, a centre that is not finite, or centres more than a million (smallest) radii
+/// apart, where rounding would leave the result without precision.
 MassProperties union_of_spheres(std::span<const Vec3> centers, std::span<const double> radii);
 
 }  // namespace cordem::geometry

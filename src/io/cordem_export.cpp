@@ -15,13 +15,9 @@ namespace cordem::io {
 namespace {
 
 long integer(const CsvTable& t, std::size_t row, std::size_t col) {
-  const double v = t.number(row, col);
-  if (v != std::floor(v))
-    throw InputError(t.source(), t.line_of(row), t.header()[col], fmt::format("'{}' is not an integer", t.cell(row, col)));
-  // Beyond 2^53 doubles skip integers, and beyond long's range the conversion is undefined (found by fuzzing).
-  if (std::abs(v) > 9007199254740992.0)
-    throw InputError(t.source(), t.line_of(row), t.header()[col], fmt::format("'{}' is out of range", t.cell(row, col)));
-  return static_cast<long>(v);
+  const auto v = exact_integer(t.number(row, col));
+  if (!v) throw InputError(t.source(), t.line_of(row), t.header()[col], fmt::format("'{}' is not an integer within ±2^53", t.cell(row, col)));
+  return *v;
 }
 
 Vec3 vec(const CsvTable& t, std::size_t row, const std::size_t (&c)[3]) {

@@ -100,6 +100,12 @@ double CsvTable::number(std::size_t row, std::size_t col) const {
   return value;
 }
 
+std::optional<long> exact_integer(double value) {
+  constexpr double kLargestExact = 9007199254740992.0;  // 2^53
+  if (!(std::abs(value) <= kLargestExact) || value != std::floor(value)) return std::nullopt;
+  return static_cast<long>(value);
+}
+
 std::string format_double(double value) { return fmt::format("{}", value); }
 
 std::string csv_line(const std::vector<std::string>& fields) {

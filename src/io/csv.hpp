@@ -41,6 +41,11 @@ class CsvTable {
   std::vector<long> lines_;
 };
 
+/// The value as an integer, if it is one that a double holds exactly (|v| <= 2^53); an id or a count
+/// read as a number beyond that is an input error, and beyond long's range even converting it is
+/// undefined behaviour.
+std::optional<long> exact_integer(double value);
+
 /// Formats a double with round-trip precision (shortest representation that reads back exactly).
 std::string format_double(double value);
 

@@ -137,10 +137,9 @@ std::array<std::size_t, 3> cols(const EdemTable& t, const std::array<std::string
 }
 
 long integer(const EdemTable& t, std::size_t r, std::size_t c) {
-  const double v = t.table.number(r, c);
-  if (v != std::floor(v))
-    throw InputError(t.table.source(), t.table.line_of(r), t.table.header()[c], fmt::format("'{}' is not an id", t.table.cell(r, c)));
-  return static_cast<long>(v);
+  const auto v = exact_integer(t.table.number(r, c));
+  if (!v) throw InputError(t.table.source(), t.table.line_of(r), t.table.header()[c], fmt::format("'{}' is not an id (an integer within ±2^53)", t.table.cell(r, c)));
+  return *v;
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "io/csv.hpp"
 
 #include <fmt/format.h>
 
@@ -52,6 +53,20 @@ std::optional<double> to_double(std::string_view s) {
   return v;
 }
 
+// A 1-based column index of a compute's vector ("c_name[k]"); no compute has a million columns.
+std::optional<int> column_index(std::string_view s) {
+  const auto d = to_double(s);
+  const auto k = d ? exact_integer(*d) : std::nullopt;
+  if (!k || *k < 1 || *k > 1000000) return std::nullopt;
+  return static_cast<int>(*k);
+}
+
+long id_value(double v, const std::string& path, long line, const std::string& key) {
+  const auto id = exact_integer(v);
+  if (!id) throw InputError(path, line, key, fmt::format("id {} is not an integer within ±2^53", v));
+  return *id;
+}
+
 /// Width of each pair/gran/local keyword's columns, in the fixed order LIGGGHTS writes them (not the order given).
 const std::vector<std::pair<std::string, int>>& keyword_layout() {
   static const std::vector<std::pair<std::string, int>> layout = {
@@ -84,9 +99,10 @@ struct LineReader {
   }
   long integer(const std::string& what) {
     const std::string s = require(what);
-    const auto v = to_double(s);
-    if (!v || *v != std::floor(*v)) throw InputError(path, line_no, what, fmt::format("'{}' is not an integer", s));
-    return static_cast<long>(*v);
+    const auto d = to_double(s);
+    const auto v = d ? exact_integer(*d) : std::nullopt;
+    if (!v) throw InputError(path, line_no, what, fmt::format("'{}' is not an integer within ±2^53", s));
+    return *v;
   }
 };
 
@@ -163,9 +179,9 @@ void read_clumps(const LiggghtsScript& sc, ExportData& d) {
         throw InputError(bpath, b.timestep_line, name, "not a column of a compute multisphere");
       int k = 0;
       if (open != std::string::npos) {
-        const auto v = to_double(name.substr(open + 1, name.size() - open - 2));
-        if (!v || *v < 1) throw InputError(bpath, b.timestep_line, name, "bad column index");
-        k = static_cast<int>(*v) - 1;
+        const auto v = column_index(name.substr(open + 1, name.size() - open - 2));
+        if (!v) throw InputError(bpath, b.timestep_line, name, "bad column index");
+        k = *v - 1;
       }
       col[{it->second, k}] = c;
     }
@@ -179,7 +195,7 @@ void read_clumps(const LiggghtsScript& sc, ExportData& d) {
     for (std::size_t r = 0; r < b.rows.size(); ++r) {
       ExportBodySample s;
       s.time = static_cast<double>(b.timestep) * sc.timestep;
-      s.id = static_cast<long>(get(r, "id_multisphere", 0));
+      s.id = id_value(get(r, "id_multisphere", 0), bpath, b.lines[r], "id_multisphere");
       s.mass = get(r, "masstotal", 0);
       s.position = {get(r, "xcm", 0), get(r, "xcm", 1), get(r, "xcm", 2)};
       s.velocity = {get(r, "vcm", 0), get(r, "vcm", 1), get(r, "vcm", 2)};
@@ -329,7 +345,7 @@ ExportData read_liggghts_run(const std::filesystem::path& script) {
       const auto& row = b.rows[r];
       ExportBodySample s;
       s.time = static_cast<double>(b.timestep) * sc.timestep;
-      s.id = static_cast<long>(row[id]);
+      s.id = id_value(row[id], apath, b.lines[r], "id");
       s.position = {row[x[0]], row[x[1]], row[x[2]]};
       s.velocity = {row[v[0]], row[v[1]], row[v[2]]};
       s.angular_velocity = {row[w[0]], row[w[1]], row[w[2]]};
@@ -382,9 +398,9 @@ ExportData read_liggghts_run(const std::filesystem::path& script) {
       const std::string prefix = "c_" + sc.contact_compute + "[";
       if (name.rfind(prefix, 0) != 0 || name.back() != ']')
         throw InputError(cpath, b.timestep_line, name, fmt::format("expected a column c_{}[k]", sc.contact_compute));
-      const auto k = to_double(name.substr(prefix.size(), name.size() - prefix.size() - 1));
+      const auto k = column_index(name.substr(prefix.size(), name.size() - prefix.size() - 1));
       if (!k) throw InputError(cpath, b.timestep_line, name, "bad column index");
-      col_of[static_cast<int>(*k)] = c;
+      col_of[*k] = c;
     }
     auto value = [&](std::size_t r, const std::string& kw, int comp) {
       const int k = offset.at(kw) + comp + 1;
@@ -396,8 +412,9 @@ ExportData read_liggghts_run(const std::filesystem::path& script) {
     };
     for (std::size_t r = 0; r < b.rows.size(); ++r) {
       // Bodies: the spheres themselves, or with fix multisphere the clumps they belong to (ms_id).
-      const long i = static_cast<long>(value(r, sc.multisphere ? "ms_id" : "id", 0));
-      const long j = static_cast<long>(value(r, sc.multisphere ? "ms_id" : "id", 1));
+      const char* body_key = sc.multisphere ? "ms_id" : "id";
+      const long i = id_value(value(r, body_key, 0), cpath, b.lines[r], body_key);
+      const long j = id_value(value(r, body_key, 1), cpath, b.lines[r], body_key);
       const Vec3 xi(value(r, "pos", 0), value(r, "pos", 1), value(r, "pos", 2));
       const Vec3 xj(value(r, "pos", 3), value(r, "pos", 4), value(r, "pos", 5));
       const Vec3 fi(value(r, "force", 0), value(r, "force", 1), value(r, "force", 2));  // force on atom i
@@ -418,8 +435,8 @@ ExportData read_liggghts_run(const std::filesystem::path& script) {
       const bool i_is_a = i < j;
       c.body_a = i_is_a ? i : j;
       c.body_b = i_is_a ? j : i;
-      c.sphere_a = static_cast<long>(value(r, "id", i_is_a ? 0 : 1));  // atom ids of the spheres
-      c.sphere_b = static_cast<long>(value(r, "id", i_is_a ? 1 : 0));
+      c.sphere_a = id_value(value(r, "id", i_is_a ? 0 : 1), cpath, b.lines[r], "id");  // atom ids of the spheres
+      c.sphere_b = id_value(value(r, "id", i_is_a ? 1 : 0), cpath, b.lines[r], "id");
       const Vec3 xa = i_is_a ? xi : xj, xb = i_is_a ? xj : xi;
       if ((xa - xb).norm() == 0.0) throw InputError(cpath, b.lines[r], "pos", "sphere centres coincide");
       // Normal from the sphere centres (LIGGGHTS does not export it), from b into a.

@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <cstdint>
 #include <map>
 
 namespace cordem::scene {
@@ -352,8 +353,9 @@ Scene build_scene(toml::table& doc, const Context& ctx) {
   TomlReader sim(*sim_table, "simulation", ctx.file);
   integrate::WorldConfig config;
   config.gravity = sim.vec3("gravity", Vec3(0, 0, -9.81));
-  config.threads = static_cast<int>(sim.integer("threads", 1));
-  if (config.threads < 1) sim.fail_at(*sim.node("threads"), "threads", "must be at least 1");
+  const std::int64_t threads = sim.integer("threads", 1);
+  if (threads < 1 || threads > 4096) sim.fail_at(*sim.node("threads"), "threads", "must be from 1 to 4096");
+  config.threads = static_cast<int>(threads);
   config.fast_forward = sim.boolean("fast_forward", true);
   config.cell_size = sim.number("cell_size", 0.0);
   if (config.cell_size < 0) sim.fail_at(*sim.node("cell_size"), "cell_size", "must not be negative");

@@ -132,18 +132,18 @@ TEST(Liggghts, ScriptProblemsNameTheLine) {
                       4, "c_x[1]", "c_c[k]");
 }
 
-TEST(Liggghts, NonFiniteDumpValueNamesFileLineAndColumn) {
-  const fs::path dir = scratch_dir("liggghts_nan");
+// Reads the committed run with one cell of atoms.dump replaced (1-based line and column) and returns
+// the error it must give.
+InputError error_with_atoms_cell(const std::string& scratch, int line_no, int column, const std::string& value) {
+  const fs::path dir = scratch_dir(scratch);
   for (const char* f : {"in.head_on", "contacts.dump"}) fs::copy_file(data_dir() / f, dir / f);
-  std::string atoms = slurp(data_dir() / "atoms.dump");
-  // Line 11 is sphere 2 at step 0: its vx (column 8) becomes nan.
-  std::istringstream in(atoms);
+  std::istringstream in(slurp(data_dir() / "atoms.dump"));
   std::string out, line;
   for (int k = 1; std::getline(in, line); ++k) {
-    if (k == 11) {
+    if (k == line_no) {
       std::istringstream cells(line);
       std::string c, joined;
-      for (int col = 1; cells >> c; ++col) joined += (col == 8 ? std::string("nan") : c) + " ";
+      for (int col = 1; cells >> c; ++col) joined += (col == column ? value : c) + " ";
       line = joined;
     }
     out += line + "\n";
@@ -151,13 +151,33 @@ TEST(Liggghts, NonFiniteDumpValueNamesFileLineAndColumn) {
   std::ofstream(dir / "atoms.dump") << out;
   try {
     io::read_liggghts_run(dir / "in.head_on");
-    ADD_FAILURE() << "no error";
   } catch (const InputError& e) {
     EXPECT_EQ(e.path(), (dir / "atoms.dump").string());
-    EXPECT_EQ(e.line(), 11);
-    EXPECT_EQ(e.key(), "vx");
-    EXPECT_NE(e.message().find("not finite"), std::string::npos);
+    return e;
   }
+  ADD_FAILURE() << "no error for '" << value << "' at line " << line_no;
+  return InputError("", 0, "", "");
+}
+
+TEST(Liggghts, NonFiniteDumpValueNamesFileLineAndColumn) {
+  // Line 11 is sphere 2 at step 0: its vx (column 8) becomes nan.
+  const InputError e = error_with_atoms_cell("liggghts_nan", 11, 8, "nan");
+  EXPECT_EQ(e.line(), 11);
+  EXPECT_EQ(e.key(), "vx");
+  EXPECT_NE(e.message().find("not finite"), std::string::npos);
+}
+
+TEST(Liggghts, IntegersBeyondWhatADoubleHoldsAreInputErrors) {
+  // A double skips integers beyond 2^53, and converting one beyond long's range is undefined.
+  const InputError step = error_with_atoms_cell("liggghts_big_step", 2, 1, "3.1e85");
+  EXPECT_EQ(step.line(), 2);
+  EXPECT_EQ(step.key(), "TIMESTEP");
+  const InputError id = error_with_atoms_cell("liggghts_big_id", 11, 1, "1e300");
+  EXPECT_EQ(id.line(), 11);
+  EXPECT_EQ(id.key(), "id");
+  EXPECT_NE(id.message().find("2^53"), std::string::npos) << id.message();
+  const InputError fraction = error_with_atoms_cell("liggghts_fractional_id", 11, 1, "2.5");
+  EXPECT_EQ(fraction.key(), "id");
 }
 
 }  // namespace

@@ -214,6 +214,40 @@ TEST(UnionOfSpheres, RejectsInvalidSpheres) {
   const std::vector<Vec3> nan_c{Vec3(0, std::nan(""), 0)};
   const std::vector<double> r1{1.0};
   EXPECT_THROW(union_of_spheres(nan_c, r1), std::invalid_argument);
+  // Beyond a million radii apart the cancelling surface terms leave no digits worth having.
+  const std::vector<Vec3> far{Vec3::Zero(), Vec3(2.2e117, 2.4, 0)};
+  const std::vector<double> r2{2.5e-3, 1.9e-3};
+  EXPECT_THROW(union_of_spheres(far, r2), std::invalid_argument);
+}
+
+TEST(UnionOfSpheresFar, DistantSphereAddsItsOwnVolumeAndParallelAxisInertia) {
+  // A lens pair plus a lone sphere 1e5 radii away: the volume is the lens-formula volume plus
+  // 4/3 π R³, and the inertia follows from the parallel-axis theorem about the joint centroid.
+  // The distant sphere's surface terms are 1e5 times its own volume: the integration must stop on
+  // its own accuracy, not on the far larger rounding of those terms.
+  const double r = 1.0;
+  const double d = 1.2;
+  const Vec3 lone_centre(1e5, 0, 0);
+  const std::vector<Vec3> pair_c{Vec3(-d / 2, 0, 0), Vec3(d / 2, 0, 0)};
+  const std::vector<double> pair_r{r, r};
+  const MassProperties pair = union_of_spheres(pair_c, pair_r);
+  const TwoSphereExact exact = two_sphere_disc_integration(r, d);
+  ASSERT_LT(rel(pair.volume, exact.volume), 1e-12);
+
+  const std::vector<Vec3> c{pair_c[0], pair_c[1], lone_centre};
+  const std::vector<double> radii{r, r, 0.5};
+  const MassProperties all = union_of_spheres(c, radii);
+  const double v_lone = 4.0 / 3.0 * kPi * 0.125;
+  const double v = exact.volume + v_lone;
+  const Vec3 centroid = v_lone / v * lone_centre;
+  // x-axis inertia needs no transfer (all centres on x); y transfers both bodies to the centroid.
+  const double ixx = exact.ixx + 0.4 * v_lone * 0.25;
+  const double iyy = exact.iyy + exact.volume * centroid.squaredNorm() + 0.4 * v_lone * 0.25 +
+                     v_lone * (lone_centre - centroid).squaredNorm();
+  // Relative error ~ ε · span / r from the cancelling terms: about 1e-11 here.
+  EXPECT_LT(rel(all.volume, v), 1e-10);
+  EXPECT_LT((all.centroid - centroid).norm(), 1e-10 * lone_centre.norm());
+  EXPECT_LT(tensor_rel(all.inertia_per_density, Vec3(ixx, iyy, iyy).asDiagonal().toDenseMatrix()), 1e-10);
 }
 
 }  // namespace

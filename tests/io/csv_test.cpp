@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace cordem::io {
 namespace {
 
@@ -29,6 +31,16 @@ TEST(CsvTable, ErrorsNameFileLineAndColumn) {
   EXPECT_THROW(t.column("c"), InputError);
   EXPECT_THROW(CsvTable::parse("a,b\n1\n", "e.csv"), InputError);
   EXPECT_THROW(CsvTable::parse("", "f.csv"), InputError);
+}
+
+TEST(ExactInteger, AcceptsIntegersUpToTwoToThe53) {
+  EXPECT_EQ(exact_integer(-42.0), -42L);
+  EXPECT_EQ(exact_integer(9007199254740992.0), 9007199254740992L);
+  EXPECT_FALSE(exact_integer(9007199254740994.0));  // an integer, but one of every other beyond 2^53
+  EXPECT_FALSE(exact_integer(1.7e125));
+  EXPECT_FALSE(exact_integer(0.5));
+  EXPECT_FALSE(exact_integer(std::nan("")));
+  EXPECT_FALSE(exact_integer(-HUGE_VAL));
 }
 
 TEST(FormatDouble, RoundTrips) {
