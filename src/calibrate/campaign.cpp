@@ -9,6 +9,7 @@
 #include "calibrate/random.hpp"
 #include "calibrate/scheduler.hpp"
 #include "calibrate/sha256.hpp"
+#include "core/atomic_file.hpp"
 #include "core/version.hpp"
 #include "io/csv.hpp"
 
@@ -285,6 +286,8 @@ CampaignRun run_campaign(const CampaignInputs& inputs, const CampaignOptions& op
   CampaignRun run;
   const MethodOptions& m = options.method;
   Journal journal(options.out_dir / "journal", campaign_manifest(inputs, options, model), run.journal_message);
+  // An earlier run killed while writing its outputs leaves temporaries beside them.
+  remove_stale_temporaries(options.out_dir);
   Progress progress(options.progress, stderr);
   if (!run.journal_message.empty()) fmt::print(stderr, "calibrate: {}\n", run.journal_message);
   else if (journal.loaded_entries() > 0)

@@ -120,16 +120,12 @@ Journal::Journal(std::filesystem::path dir, const std::string& manifest, std::st
           stale);
     }
   }
+  // Temporaries left by a kill during write_file_atomic are never complete entries.
+  remove_stale_temporaries(dir_);
   std::vector<fs::path> to_remove;
   for (const auto& e : fs::directory_iterator(dir_)) {
     const fs::path& p = e.path();
-    const std::string name = p.filename().string();
-    // Temporaries left by a kill during write_file_atomic are never complete entries.
-    if (name.find(".tmp.") != std::string::npos) {
-      to_remove.push_back(p);
-      continue;
-    }
-    if (p.extension() != kEntrySuffix) continue;
+    if (is_atomic_temporary(p) || p.extension() != kEntrySuffix) continue;
     if (!valid) {
       to_remove.push_back(p);
       continue;

@@ -4,7 +4,9 @@
 // so a final name never holds a truncated file.
 #pragma once
 
+#include <cstddef>
 #include <filesystem>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <string_view>
@@ -13,6 +15,14 @@ namespace cordem {
 
 /// Writes content to path atomically; throws std::runtime_error on I/O failure.
 void write_file_atomic(const std::filesystem::path& path, std::string_view content);
+
+/// Removes the temporaries that write_file_atomic left in dir (not its subfolders) when its process was
+/// killed: names NAME.tmp.PID.N whose process no longer exists. A living process's temporaries stay, as
+/// it may be writing them now. Returns how many were removed.
+std::size_t remove_stale_temporaries(const std::filesystem::path& dir);
+
+/// Whether a file name is one of write_file_atomic's temporaries (NAME.tmp.PID.N).
+bool is_atomic_temporary(const std::filesystem::path& path);
 
 /// Collects text in memory and writes it atomically on commit().
 /// Without commit() nothing is written (an interrupted run leaves no partial file).

@@ -8,6 +8,7 @@
 
 #include <bit>
 #include <fstream>
+#include <string>
 #include <cmath>
 
 namespace cordem::calibrate {
@@ -57,13 +58,14 @@ TEST(Journal, ReopenedJournalFindsRecordedEntriesAndDropsTemporaries) {
     EXPECT_FALSE(j.find("k1").has_value());
     j.record("k1", "input_cor=0.4\n", sample());
   }
-  std::ofstream(dir / "k2.sim.tmp.123.0") << "partial";
+  const std::string temporary = "k2.sim.tmp." + std::to_string(testing::reaped_pid()) + ".0";  // a killed writer's
+  std::ofstream(dir / temporary) << "partial";
   Journal j(dir, "a=1\n", message);
   EXPECT_TRUE(message.empty());
   EXPECT_EQ(j.loaded_entries(), 1u);
   ASSERT_TRUE(j.find("k1").has_value());
   EXPECT_EQ(j.find("k1")->steps, 154321);
-  EXPECT_FALSE(std::filesystem::exists(dir / "k2.sim.tmp.123.0"));
+  EXPECT_FALSE(std::filesystem::exists(dir / temporary));
 }
 
 TEST(Journal, ChangedManifestInvalidatesWithAMessageNamingTheChange) {

@@ -10,7 +10,9 @@
 
 #include <chrono>
 #include <csignal>
+#include <fstream>
 #include <functional>
+#include <string>
 #include <map>
 #include <thread>
 
@@ -145,8 +147,10 @@ TEST(KillAndResume, CampaignKilledAtManyPointsEndsByteIdenticalAndNeverLeavesAPa
       {"the first final output", [&] { return fs::exists(out / "calibration.csv"); }},
   };
   int killed_running = 0;
+  pid_t last_pid = 0;
   for (const KillPoint& point : kill_points) {
     const pid_t pid = spawn_cordem(campaign(conditions, model, out, 2, extra));
+    last_pid = pid;
     ASSERT_GT(pid, 0);
     int status = 0;
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
@@ -168,9 +172,15 @@ TEST(KillAndResume, CampaignKilledAtManyPointsEndsByteIdenticalAndNeverLeavesAPa
   // The points before the outputs are written fall inside the simulations, whatever the machine's speed.
   EXPECT_GE(killed_running, 5);
 
+  // A kill inside write_file_atomic leaves a temporary beside the outputs; whether one of the kills
+  // above did depends on timing, so one is planted under the PID of the last, reaped, run.
+  const fs::path planted = out / ("calibration.csv.tmp." + std::to_string(last_pid) + ".0");
+  std::ofstream(planted) << "partial";
   const auto resumed = run_cordem(campaign(conditions, model, out, 2, extra));
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
   expect_same_results(reference, final_files(out), "after the last resume");
+  for (const auto& e : fs::recursive_directory_iterator(out))
+    EXPECT_FALSE(is_temporary(e.path())) << "left behind: " << e.path();
 }
 
 }  // namespace

@@ -6,6 +6,11 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <string>
+#include <vector>
+
 namespace cordem {
 namespace {
 
@@ -25,6 +30,23 @@ TEST(AtomicFile, UncommittedFileIsNeverCreated) {
     f << "partial";
   }
   EXPECT_FALSE(std::filesystem::exists(dir / "b.txt"));
+}
+
+TEST(AtomicFile, RemovesOnlyTheTemporariesOfProcessesThatAreGone) {
+  const auto dir = testing::scratch_dir("AtomicFile.Stale");
+  const std::string dead = std::to_string(testing::reaped_pid());
+  const std::string alive = std::to_string(::getpid());
+  for (const std::string& name : std::vector<std::string>{"cor.csv.tmp." + dead + ".3", "cor.csv.tmp." + alive + ".4", "cor.csv",
+                                 "notes.tmp.txt", "x.tmp." + dead})
+    write_file_atomic(dir / name, "x");
+  EXPECT_TRUE(is_atomic_temporary(dir / ("cor.csv.tmp." + dead + ".3")));
+  EXPECT_FALSE(is_atomic_temporary(dir / "notes.tmp.txt"));
+  EXPECT_EQ(remove_stale_temporaries(dir), 1u);
+  EXPECT_FALSE(std::filesystem::exists(dir / ("cor.csv.tmp." + dead + ".3")));
+  // A living writer may be about to rename its temporary; names that only look alike are not ours.
+  for (const std::string& name : std::vector<std::string>{"cor.csv.tmp." + alive + ".4", "cor.csv", "notes.tmp.txt", "x.tmp." + dead})
+    EXPECT_TRUE(std::filesystem::exists(dir / name)) << name;
+  EXPECT_EQ(remove_stale_temporaries(dir / "missing"), 0u);
 }
 
 TEST(InputError, FormatsPathLineKeyMessage) {

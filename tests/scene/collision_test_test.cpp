@@ -52,14 +52,17 @@ TEST(CollisionRig, UnperturbedGrainsAreMirrorImagesBeforeContact) {
   const auto a = scene::run_approach(c);
   const auto& b = a.state.bodies;
   const Vec3 m(-1, 1, 1);
+  // The mirrored grain sums its sphere forces in another order, and tipping over the plate's edge amplifies
+  // that round-off: to ~1e-6 relative in the spin, less in the velocities (4e-8 relative seen), least in the
+  // positions. Any of it is far below the 1e-3 to which a COR is read, which is what lets the rig search
+  // run one grain and mirror it.
   EXPECT_LT((b.position[1] - m.cwiseProduct(b.position[0])).norm(), 1e-9);
-  EXPECT_LT((b.velocity[1] - m.cwiseProduct(b.velocity[0])).norm(), 1e-9);
-  // Angular velocity is a pseudo-vector: its mirror image is -M w. The mirrored grain sums its sphere forces in
-  // another order, and tipping over the plate's edge amplifies that round-off in the spin to ~1e-6 relative
-  // while positions and velocities stay within 1e-9.
+  const double speed = b.velocity[0].norm();
+  EXPECT_LT((b.velocity[1] - m.cwiseProduct(b.velocity[0])).norm(), 1e-6 * speed);
+  // Angular velocity is a pseudo-vector: its mirror image is -M w.
   EXPECT_LT((b.angular_velocity[1] + m.cwiseProduct(b.angular_velocity[0])).norm(), 1e-5 * (1 + b.angular_velocity[0].norm()));
   EXPECT_GT(a.impact.velocity, 0.3);
-  EXPECT_NEAR(a.impact.v1.x(), -a.impact.v2.x(), 1e-9);
+  EXPECT_NEAR(a.impact.v1.x(), -a.impact.v2.x(), 1e-6 * speed);
 }
 
 TEST(CollisionRig, FlatClumpLeavesAnInclinedPlateAtTheSlidingSpeed) {

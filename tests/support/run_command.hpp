@@ -77,4 +77,13 @@ inline pid_t spawn_cordem(const std::string& args) {
   return pid;
 }
 
+/// The PID of a process that has exited and been reaped: what a killed writer's temporaries carry.
+inline long reaped_pid() {
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  return static_cast<long>(child);
+}
+
 }  // namespace cordem::testing
