@@ -147,7 +147,10 @@ TriangleGrid::TriangleGrid(const geometry::TriangleMesh& mesh, double cell_size)
   for (const Vec3& v : mesh.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
   // Keep the grid at a sane size for huge meshes with small spheres.
   const Vec3 ext = hi - lo;
-  while ((ext / cell_).prod() > 4e6) cell_ *= 2.0;
+  // Counted as cells per axis (at least one each): a flat mesh has a zero extent, and a product of extents
+  // would then never coarsen the others (a fuzzed floor 1e16 cells wide).
+  const auto cells = [&] { return ((ext / cell_).array().floor() + 1.0).prod(); };
+  while (cells() > 4e6) cell_ *= 2.0;
   origin_ = lo;
   for (int k = 0; k < 3; ++k) dims_[k] = std::max(1, static_cast<int>(std::floor(ext[k] / cell_)) + 1);
   const std::size_t ncell = static_cast<std::size_t>(dims_.x()) * dims_.y() * dims_.z();
@@ -192,9 +195,10 @@ void TriangleGrid::query(const Vec3& center, double radius, std::vector<std::uin
   for (int k = 0; k < 3; ++k) {
     const double lo = (center[k] - radius - origin_[k]) / cell_;
     const double hi = (center[k] + radius - origin_[k]) / cell_;
-    if (hi < 0.0 || lo >= dims_[k]) return;
-    a[k] = std::clamp(static_cast<int>(std::floor(lo)), 0, dims_[k] - 1);
-    b[k] = std::clamp(static_cast<int>(std::floor(hi)), 0, dims_[k] - 1);
+    if (!(hi >= 0.0) || !(lo < dims_[k])) return;  // outside the grid, or NaN
+    // Clamped as doubles: a sphere far outside would overflow int before an integer clamp.
+    a[k] = static_cast<int>(std::clamp(std::floor(lo), 0.0, dims_[k] - 1.0));
+    b[k] = static_cast<int>(std::clamp(std::floor(hi), 0.0, dims_[k] - 1.0));
   }
   const std::size_t first = out.size();
   for (int z = a.z(); z <= b.z(); ++z)

@@ -173,13 +173,14 @@ void read_clumps(const LiggghtsScript& sc, ExportData& d) {
     for (std::size_t c = 0; c < b.columns.size(); ++c) {
       const std::string& name = b.columns[c];
       const auto open = name.find('[');
-      const std::string id = name.substr(2, open == std::string::npos ? std::string::npos : open - 2);
-      auto it = name.rfind("c_", 0) == 0 ? sc.body_properties.find(id) : sc.body_properties.end();
+      const bool is_compute = name.rfind("c_", 0) == 0 && (open == std::string::npos || open > 2);
+      const std::string id = is_compute ? name.substr(2, open == std::string::npos ? std::string::npos : open - 2) : "";
+      auto it = is_compute ? sc.body_properties.find(id) : sc.body_properties.end();
       if (it == sc.body_properties.end())
         throw InputError(bpath, b.timestep_line, name, "not a column of a compute multisphere");
       int k = 0;
       if (open != std::string::npos) {
-        const auto v = column_index(name.substr(open + 1, name.size() - open - 2));
+        const auto v = name.back() == ']' ? column_index(name.substr(open + 1, name.size() - open - 2)) : std::nullopt;
         if (!v) throw InputError(bpath, b.timestep_line, name, "bad column index");
         k = *v - 1;
       }

@@ -103,6 +103,27 @@ TEST(Liggghts, MultisphereClumpsAreReadWithTheirOrientation) {
   }
 }
 
+TEST(Liggghts, MalformedBodyDumpColumnsAreInputErrors) {
+  // Line 9 of bodies.dump names the columns; each of these replaces its second, c_bm.
+  const fs::path data = source_dir() / "tests/data/analysis/liggghts_multisphere";
+  for (const std::string bad : {"c", "c_", "c_[2]", "c_bx[", "c_bx[2", "c_bx[0]", "c_bx[1e300]", "mass"}) {
+    const fs::path dir = scratch_dir("liggghts_bad_body_column");
+    for (const char* f : {"in.multisphere", "clump_contacts.dump"}) fs::copy_file(data / f, dir / f);
+    std::string text = slurp(data / "bodies.dump");
+    const auto at = text.find(" c_bm ");
+    ASSERT_NE(at, std::string::npos);
+    text.replace(at + 1, 4, bad);
+    std::ofstream(dir / "bodies.dump") << text;
+    try {
+      io::read_liggghts_run(dir / "in.multisphere");
+      ADD_FAILURE() << "no error for column " << bad;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.path(), (dir / "bodies.dump").string()) << bad;
+      EXPECT_EQ(e.key(), bad);
+    }
+  }
+}
+
 void expect_script_error(const std::string& text, long line, const std::string& key, const std::string& message) {
   const fs::path dir = scratch_dir("liggghts_bad_script");
   std::ofstream(dir / "in.bad") << text;

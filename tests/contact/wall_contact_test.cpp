@@ -65,6 +65,35 @@ TEST(MeshContact, GridQueryFindsTheSameContactsAsBruteForce) {
     }
 }
 
+TEST(MeshContact, GridOfAHugeFlatMeshStaysSmallAndFarQueriesFindNothing) {
+  // A flat square 1e9 on a side: with a 1e-3 cell that would be 1e12 cells along x and y, and a product of
+  // extents that is zero (the mesh is flat) must not hide that.
+  const double side = 1e9;
+  const std::vector<std::array<Vec3, 3>> soup = {{Vec3(0, 0, 0), Vec3(side, 0, 0), Vec3(side, side, 0)},
+                                                 {Vec3(0, 0, 0), Vec3(side, side, 0), Vec3(0, side, 0)}};
+  body::Wall w;
+  w.geometry = body::MeshWall{std::make_shared<geometry::TriangleMesh>(geometry::weld_triangle_soup(soup, 0.0)), "square"};
+  const auto& mesh = *std::get<body::MeshWall>(w.geometry).mesh;
+  const TriangleGrid grid(mesh, 1e-3);
+  for (const Vec3& c : {Vec3(0.7, 0.2, 0.05), Vec3(7e8, 2e8, 0.05), Vec3(2e8, 7e8, 0.05)}) {
+    std::vector<WallHit> a, b;
+    sphere_wall_contacts(c, 0.1, w, nullptr, a);
+    sphere_wall_contacts(c, 0.1, w, &grid, b);
+    ASSERT_EQ(a.size(), 1u) << c.transpose();
+    ASSERT_EQ(b.size(), 1u) << c.transpose();
+    EXPECT_NEAR(b[0].overlap, 0.05, 1e-6);
+  }
+  // Centres far outside the grid (beyond int range in cells) and NaN are no candidates, not an overflow.
+  for (const Vec3& c : {Vec3(-1e30, 0.5, 0), Vec3(0.5, 1e30, 0), Vec3(std::nan(""), 0.5, 0)}) {
+    std::vector<std::uint32_t> candidates;
+    grid.query(c, 0.1, candidates);
+    EXPECT_TRUE(candidates.empty()) << c.transpose();
+  }
+  std::vector<std::uint32_t> all;
+  grid.query(Vec3(0.5 * side, 0.5 * side, 0), 1e14, all);  // a query box far larger than the grid
+  EXPECT_EQ(all.size(), 2u);
+}
+
 TEST(BoxContact, CornerEdgeAndFaceDistances) {
   body::Wall w;
   w.geometry = body::SolidBoxWall{Vec3::Zero(), Quat::Identity(), Vec3(1, 1, 1)};
