@@ -553,13 +553,23 @@ CollisionResult analyze_episode(const CollisionRecord& record, const Episode& ep
   return res;
 }
 
-std::vector<CollisionResult> analyze_collisions(const CollisionRecord& record, const AnalysisOptions& options) {
+namespace {
+
+// The contact episodes of a valid record; a record without any is an input error.
+std::vector<Episode> episodes_of(const CollisionRecord& record, const AnalysisOptions& options) {
   validate(record);
-  const auto episodes = find_episodes(record, options);
+  auto episodes = find_episodes(record, options);
   if (episodes.empty())
     throw InputError(record.contact_source, 0, "",
                      fmt::format("no contact between bodies {} and {} in {} samples", record.body[0].id,
                                  record.body[1].id, record.samples.size()));
+  return episodes;
+}
+
+}  // namespace
+
+std::vector<CollisionResult> analyze_collisions(const CollisionRecord& record, const AnalysisOptions& options) {
+  const auto episodes = episodes_of(record, options);
   std::vector<CollisionResult> out;
   out.reserve(episodes.size());
   for (const Episode& e : episodes) out.push_back(analyze_episode(record, e, options));
@@ -567,13 +577,7 @@ std::vector<CollisionResult> analyze_collisions(const CollisionRecord& record, c
 }
 
 CollisionResult analyze_collision(const CollisionRecord& record, const AnalysisOptions& options) {
-  validate(record);
-  const auto episodes = find_episodes(record, options);
-  if (episodes.empty())
-    throw InputError(record.contact_source, 0, "",
-                     fmt::format("no contact between bodies {} and {} in {} samples", record.body[0].id,
-                                 record.body[1].id, record.samples.size()));
-  return analyze_episode(record, episodes.front(), options);
+  return analyze_episode(record, episodes_of(record, options).front(), options);
 }
 
 }  // namespace cordem::analysis

@@ -5,18 +5,13 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "io/csv.hpp"
 
 #include <fmt/format.h>
 
 namespace cordem::analysis {
 
 namespace {
-
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
-  return s;
-}
 
 }  // namespace
 
@@ -48,12 +43,12 @@ LabCsv parse_lab_csv(std::string_view text, std::string source) {
   while (pos <= text.size()) {
     const std::size_t nl = text.find('\n', pos);
     const std::string_view line =
-        trim(text.substr(pos, nl == std::string_view::npos ? std::string_view::npos : nl - pos));
+        io::trim(text.substr(pos, nl == std::string_view::npos ? std::string_view::npos : nl - pos));
     ++line_no;
     pos = (nl == std::string_view::npos) ? text.size() + 1 : nl + 1;
     if (line.empty()) continue;
     if (line.front() == '#') {
-      csv.preamble.emplace_back(line_no, std::string(trim(line.substr(1))));
+      csv.preamble.emplace_back(line_no, std::string(io::trim(line.substr(1))));
       continue;
     }
     csv.header_line = line_no;

@@ -14,11 +14,6 @@ namespace cordem::io {
 
 namespace {
 
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
-  return s;
-}
 
 std::vector<std::string> split_fields(std::string_view line) {
   std::vector<std::string> out;
@@ -98,6 +93,12 @@ double CsvTable::number(std::size_t row, std::size_t col) const {
     throw InputError(source_, lines_[row], key, fmt::format("'{}' is not a number", s));
   if (!std::isfinite(value)) throw InputError(source_, lines_[row], key, fmt::format("'{}' is not finite", s));
   return value;
+}
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  return s;
 }
 
 std::optional<long> exact_integer(double value) {

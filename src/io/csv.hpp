@@ -41,6 +41,9 @@ class CsvTable {
   std::vector<long> lines_;
 };
 
+/// The text without leading and trailing spaces, tabs and carriage returns (CRLF files).
+std::string_view trim(std::string_view s);
+
 /// The value as an integer, if it is one that a double holds exactly (|v| <= 2^53); an id or a count
 /// read as a number beyond that is an input error, and beyond long's range even converting it is
 /// undefined behaviour.
