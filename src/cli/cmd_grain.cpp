@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <memory>
 #include <numeric>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -43,7 +44,11 @@ nlohmann::json vec_json(const Vec3& v) { return nlohmann::json::array({v.x(), v.
 geometry::ClumpTemplate build_grain(const GrainArgs& a, geometry::WedgeGrainDims& dims) {
   if (!a.template_file.empty()) {
     const io::SphereList s = io::read_template_csv(a.template_file, a.template_unit == "mm" ? 1e-3 : 1.0);
-    return geometry::make_clump_template(std::filesystem::path(a.template_file).stem().string(), s.centers, s.radii);
+    try {
+      return geometry::make_clump_template(std::filesystem::path(a.template_file).stem().string(), s.centers, s.radii);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(a.template_file, 0, "", e.what());
+    }
   }
   const auto mm = [](double v) { return v * 1e-3; };
   dims = geometry::WedgeGrainDims{mm(a.height_mm), mm(a.lower_width_mm), mm(a.upper_width_mm),
@@ -57,7 +62,13 @@ geometry::ClumpTemplate build_grain(const GrainArgs& a, geometry::WedgeGrainDims
       message += (i == 0 ? problems[i].message : fmt::format("; --{}: {}", problems[i].field, problems[i].message));
     throw InputError("", 0, "--" + problems.front().field, message);
   }
-  return geometry::wedge_maize_grain(dims, a.spheres, rmin);
+  try {
+    return geometry::wedge_maize_grain(dims, a.spheres, rmin);
+  } catch (const std::invalid_argument& e) {
+    // Dimensions that pass the checks one by one can still give spheres the mass properties refuse
+    // (a radius that underflows to 0, a grain a million radii long).
+    throw InputError("", 0, "", fmt::format("the grain these dimensions give is refused: {}", e.what()));
+  }
 }
 
 void run_grain(const GrainArgs& a) {

@@ -343,6 +343,9 @@ void add_sphere(const Vec3& ctr, double r, const SurfaceMoments& s, Moments& out
 
 void validate(std::span<const Vec3> centers, std::span<const double> radii) {
   if (centers.empty()) throw std::invalid_argument("a union of spheres needs at least one sphere");
+  if (centers.size() > kMaxUnionSpheres)
+    throw std::invalid_argument(fmt::format("{} spheres: at most {} are taken (the exact mass properties cost ~n²)",
+                                            centers.size(), kMaxUnionSpheres));
   if (centers.size() != radii.size())
     throw std::invalid_argument(
         fmt::format("{} sphere centres but {} radii", centers.size(), radii.size()));

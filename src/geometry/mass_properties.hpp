@@ -5,6 +5,7 @@
 
 #include "core/types.hpp"
 
+#include <cstddef>
 #include <span>
 
 namespace cordem::geometry {
@@ -16,8 +17,12 @@ struct MassProperties {
   Mat3 inertia_per_density = Mat3::Zero();  ///< inertia tensor about the centroid, input-frame axes, m^5
 };
 
+/// The most spheres union_of_spheres takes: its cost grows about as n² (2000 spheres take ~20 s), and
+/// multi-sphere grain models use tens to a few hundred.
+inline constexpr std::size_t kMaxUnionSpheres = 5000;
+
 /// Mass properties of the union of spheres (overlaps counted once), to near machine precision.
-/// Throws std::invalid_argument for an empty list, mismatched sizes, a radius that is not
+/// Throws std::invalid_argument for an empty list, more than kMaxUnionSpheres, mismatched sizes, a radius that is not
 /// positive and finite, a centre that is not finite, or centres more than a million (smallest) radii
 /// apart, where rounding would leave the result without precision.
 MassProperties union_of_spheres(std::span<const Vec3> centers, std::span<const double> radii);

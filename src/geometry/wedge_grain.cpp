@@ -15,6 +15,8 @@
 // Everything is mirror-symmetric in y and z, so the principal axes are the x, y, z axes.
 #include "geometry/wedge_grain.hpp"
 
+#include "geometry/mass_properties.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -50,6 +52,9 @@ std::vector<GrainInputProblem> validate_wedge_grain(const WedgeGrainDims& d, int
   }
   if (spheres < 4)
     out.push_back({"spheres", fmt::format("{} spheres: a wedge grain needs at least 4 (two rows of two)", spheres)});
+  if (spheres > static_cast<int>(kMaxUnionSpheres))
+    out.push_back({"spheres", fmt::format("{} spheres: at most {} (the exact mass properties cost ~n²)", spheres,
+                                          kMaxUnionSpheres)});
   if (!all_positive) return out;
   if (d.upper_width > d.lower_width)
     out.push_back({"w", fmt::format("upper width w = {} exceeds lower width W = {} (the lower end is the broad one)",

@@ -36,7 +36,7 @@ struct GrainInputProblem {
 /// Every problem with the inputs (empty when they are valid): dimensions positive and finite,
 /// w <= W, t <= T (the kernel narrows towards the upper end), W >= T and w >= t (width is the larger
 /// cross dimension), H > (T + t) / 2 (room for the two end rows), t >= 2 rmin (the thinnest sphere
-/// fits), spheres >= 4 (two rows of two mark the four shoulder corners), rmin > 0.
+/// fits), spheres >= 4 (two rows of two mark the four shoulder corners) and at most kMaxUnionSpheres, rmin > 0.
 std::vector<GrainInputProblem> validate_wedge_grain(const WedgeGrainDims& dims, int spheres, double rmin);
 
 /// Sphere centres and radii of the wedge grain in its generation frame (x from the lower end at 0 to

@@ -275,6 +275,10 @@ CollisionMaterials read_collision_materials(const std::string& toml_text, const 
     const double rayleigh = body::rayleigh_time_step(s.number("smallest_sphere_radius", 1.9e-3), m.grain);
     if (m.time_step > rayleigh)
       s.fail_at(*s.node("time_step"), "time_step", fmt::format("above the Rayleigh time step {} s", rayleigh));
+    // The paper uses 5 %; below 0.1 % one collision test takes billions of steps, a run that never ends.
+    if (m.time_step < 1e-3 * rayleigh)
+      s.fail_at(*s.node("time_step"), "time_step",
+                fmt::format("below 0.1 % of the Rayleigh time step {} s: a collision test would not finish", rayleigh));
   }
   return m;
 }

@@ -442,6 +442,15 @@ Scene build_scene(toml::table& doc, const Context& ctx) {
     if (!(f > 0 && f <= 1)) sim.fail_at(*sim.node("time_step_fraction"), "time_step_fraction", "must lie in (0, 1]");
     config.time_step = f * rayleigh;
   }
+  // A step far below anything a DEM user would pick makes a run that never ends: refused, not hung.
+  constexpr double kMaxSteps = 1e10;
+  if (const double steps = scene.duration / config.time_step; steps > kMaxSteps) {
+    const std::string key = has_dt ? "time_step" : "time_step_fraction";
+    sim.fail_at(*sim.node(key), key,
+                fmt::format("a duration of {:g} s in steps of {:g} s is {:.3g} steps, more than {:g}: the run would "
+                            "not finish (check the step and the duration)",
+                            scene.duration, config.time_step, steps, kMaxSteps));
+  }
   sim.reject_unknown_keys();
 
   double max_radius = 0;

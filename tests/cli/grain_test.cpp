@@ -137,6 +137,12 @@ TEST(GrainCommand, BadInputExitsWithStatusTwoAndSaysWhy) {
   expect_bad_input("--H 4", "<input>: --H: height H = 4 mm leaves no room");
   expect_bad_input("--spheres 0", "<input>: --spheres: 0 spheres: a wedge grain needs at least 4");
   expect_bad_input("--density -1", "<input>: --density: -1 is not a positive density");
+  // Bounded work: the exact mass properties cost ~n², so a count a user cannot mean is refused, not run.
+  expect_bad_input("--spheres 100000000", "<input>: --spheres: 100000000 spheres: at most 5000");
+  // Each dimension passes its own check, but the spheres they give would not (a radius underflowing to 0,
+  // a grain spanning more than a million radii).
+  expect_bad_input("--t 1e-300 --rmin 1e-301", "<input>: the grain these dimensions give is refused: sphere");
+  expect_bad_input("--H 1e300", "<input>: the grain these dimensions give is refused: sphere centres span");
   // Several problems at once are all reported.
   const CommandResult both = run_cordem("grain --H -1 --spheres 2");
   EXPECT_EQ(both.exit_code, 2);
@@ -147,6 +153,8 @@ TEST(GrainCommand, BadInputExitsWithStatusTwoAndSaysWhy) {
   std::ofstream(dir / "neg.csv") << "x,y,z,r\n0,0,0,1e-3\n1e-3,0,0,-2e-3\n";
   expect_bad_input("--template '" + (dir / "neg.csv").string() + "'",
                    (dir / "neg.csv").string() + ":3: r: radius -2e-3 is not positive");
+  std::ofstream(dir / "far.csv") << "x,y,z,r\n0,0,0,1e-3\n1e300,0,0,1e-3\n";
+  expect_bad_input("--template '" + (dir / "far.csv").string() + "'", (dir / "far.csv").string() + ": sphere centres span");
   std::ofstream(dir / "nocol.csv") << "x,y,r\n0,0,1e-3\n";
   expect_bad_input("--template '" + (dir / "nocol.csv").string() + "'",
                    (dir / "nocol.csv").string() + ":1: z: missing column");

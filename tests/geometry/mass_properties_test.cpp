@@ -218,6 +218,10 @@ TEST(UnionOfSpheres, RejectsInvalidSpheres) {
   const std::vector<Vec3> far{Vec3::Zero(), Vec3(2.2e117, 2.4, 0)};
   const std::vector<double> r2{2.5e-3, 1.9e-3};
   EXPECT_THROW(union_of_spheres(far, r2), std::invalid_argument);
+  // More spheres than any grain model uses: refused before the ~n² work starts.
+  const std::vector<Vec3> many(kMaxUnionSpheres + 1, Vec3::Zero());
+  const std::vector<double> many_r(kMaxUnionSpheres + 1, 1.0);
+  EXPECT_THROW(union_of_spheres(many, many_r), std::invalid_argument);
 }
 
 TEST(UnionOfSpheresFar, DistantSphereAddsItsOwnVolumeAndParallelAxisInertia) {

@@ -3,6 +3,7 @@
 // The paper's collision test: the rig reaches the requested impact, mirrored grains stay mirror images,
 // a clump leaves a plate at the sliding speed, and `cordem collide` reports every documented key.
 #include "calibrate/inputs.hpp"
+#include "core/error.hpp"
 #include "scene/collision_test.hpp"
 #include "support/run_command.hpp"
 #include "support/world_builder.hpp"
@@ -187,6 +188,26 @@ TEST(CollideCommand, BadInputIsRefusedWithExitStatus2) {
     EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
     EXPECT_NE(r.err.find(expected), std::string::npos) << args << ": " << r.err;
   }
+}
+
+TEST(CollisionMaterials, AStepThatWouldNeverFinishIsAnInputError) {
+  // 1e-300 s is positive and below the Rayleigh step, but a collision test at it would never end.
+  const auto params = calibrate::read_parameters_file("");
+  std::string text = params.content;
+  const auto at = text.find("time_step = 9.19e-7");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, std::strlen("time_step = 9.19e-7"), "time_step = 1e-300");
+  try {
+    scene::read_collision_materials(text, "p.toml");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "simulation.time_step");
+    EXPECT_NE(e.message().find("Rayleigh"), std::string::npos) << e.message();
+  }
+  // The paper's 5 % of the Rayleigh step, and 1 %, are accepted.
+  EXPECT_NO_THROW(scene::read_collision_materials(params.content, "p.toml"));
+  text.replace(at, std::strlen("time_step = 1e-300"), "time_step = 1.8e-7");
+  EXPECT_NO_THROW(scene::read_collision_materials(text, "p.toml"));
 }
 
 }  // namespace

@@ -130,6 +130,10 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"restitution", "", "interactions.0.restitution=1.2", "interactions.0.restitution: must lie in [0, 1]"},
         BadCase{"nan", "", "materials.m.shear_modulus=nan", "materials.m.shear_modulus: must be finite"},
         BadCase{"time_step", "", "simulation.time_step=1e-3", "above the Rayleigh time step"},
+        BadCase{"endless_run", "", "simulation.time_step=1e-300", "simulation.time_step: a duration of 0.0001 s in steps of 1e-300 s"},
+        BadCase{"endless_run_fraction", std::string(kBase).replace(std::string(kBase).find("time_step = 1e-7"), 16,
+                                                                   "time_step_fraction = 1e-300"),
+                "", "simulation.time_step_fraction: a duration"},
         BadCase{"no_interaction", std::string(kBase) + "[materials.w]\ndensity = 1.0\npoisson_ratio = 0.3\nshear_modulus = 1.0\n"
                 "[[walls]]\ntype = \"plane\"\nmaterial = \"w\"\npoint = [0.0, 0.0, 0.0]\nnormal = [0.0, 0.0, 1.0]\n",
                 "", "no interaction for materials 'm' and 'w'"},
