@@ -83,13 +83,7 @@ void run_collide(const CollideOptions& o) {
   if (o.template_csv.empty()) {
     config.grain = scene::default_grain();
   } else {
-    const auto spheres = io::read_template_csv(o.template_csv, 1.0);
-    try {
-      config.grain = std::make_shared<const geometry::ClumpTemplate>(
-          geometry::make_clump_template(o.template_csv, spheres.centers, spheres.radii));
-    } catch (const std::invalid_argument& e) {
-      throw InputError(o.template_csv, 0, "", e.what());
-    }
+    config.grain = std::make_shared<const geometry::ClumpTemplate>(io::read_clump_template_csv(o.template_csv, o.template_csv));
   }
   config.input_cor = cor;
   config.mode = o.mode == "rig" ? scene::CollisionMode::rig : scene::CollisionMode::direct;

@@ -43,12 +43,8 @@ nlohmann::json vec_json(const Vec3& v) { return nlohmann::json::array({v.x(), v.
 
 geometry::ClumpTemplate build_grain(const GrainArgs& a, geometry::WedgeGrainDims& dims) {
   if (!a.template_file.empty()) {
-    const io::SphereList s = io::read_template_csv(a.template_file, a.template_unit == "mm" ? 1e-3 : 1.0);
-    try {
-      return geometry::make_clump_template(std::filesystem::path(a.template_file).stem().string(), s.centers, s.radii);
-    } catch (const std::invalid_argument& e) {
-      throw InputError(a.template_file, 0, "", e.what());
-    }
+    return io::read_clump_template_csv(a.template_file, std::filesystem::path(a.template_file).stem().string(),
+                                       a.template_unit == "mm" ? 1e-3 : 1.0);
   }
   const auto mm = [](double v) { return v * 1e-3; };
   dims = geometry::WedgeGrainDims{mm(a.height_mm), mm(a.lower_width_mm), mm(a.upper_width_mm),

@@ -14,7 +14,6 @@ namespace cordem::io {
 
 namespace {
 
-
 std::vector<std::string> split_fields(std::string_view line) {
   std::vector<std::string> out;
   std::size_t start = 0;

@@ -53,10 +53,14 @@ std::optional<double> to_double(std::string_view s) {
   return v;
 }
 
+std::optional<long> to_integer(std::string_view s) {
+  const auto d = to_double(s);
+  return d ? exact_integer(*d) : std::nullopt;
+}
+
 // A 1-based column index of a compute's vector ("c_name[k]"); no compute has a million columns.
 std::optional<int> column_index(std::string_view s) {
-  const auto d = to_double(s);
-  const auto k = d ? exact_integer(*d) : std::nullopt;
+  const auto k = to_integer(s);
   if (!k || *k < 1 || *k > 1000000) return std::nullopt;
   return static_cast<int>(*k);
 }
@@ -99,8 +103,7 @@ struct LineReader {
   }
   long integer(const std::string& what) {
     const std::string s = require(what);
-    const auto d = to_double(s);
-    const auto v = d ? exact_integer(*d) : std::nullopt;
+    const auto v = to_integer(s);
     if (!v) throw InputError(path, line_no, what, fmt::format("'{}' is not an integer within ±2^53", s));
     return *v;
   }

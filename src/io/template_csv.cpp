@@ -11,6 +11,8 @@
 
 #include <fmt/format.h>
 
+#include <stdexcept>
+
 namespace cordem::io {
 
 namespace {
@@ -43,6 +45,16 @@ SphereList parse_template_csv(std::string_view text, const std::string& source_n
 
 SphereList read_template_csv(const std::filesystem::path& path, double length_unit) {
   return spheres_of(CsvTable::read(path), length_unit);
+}
+
+geometry::ClumpTemplate read_clump_template_csv(const std::filesystem::path& path, const std::string& name,
+                                                double length_unit) {
+  const SphereList s = read_template_csv(path, length_unit);
+  try {
+    return geometry::make_clump_template(name, s.centers, s.radii);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(path.string(), 0, "", e.what());
+  }
 }
 
 void write_template_csv(const std::filesystem::path& path, const geometry::ClumpTemplate& clump) {

@@ -26,6 +26,11 @@ struct SphereList {
 SphereList read_template_csv(const std::filesystem::path& path, double length_unit = 1.0);
 SphereList parse_template_csv(std::string_view text, const std::string& source_name, double length_unit = 1.0);
 
+/// Reads a template CSV and builds its clump template (mass properties included), named name.
+/// Throws InputError naming the file for spheres the mass properties refuse (see union_of_spheres).
+geometry::ClumpTemplate read_clump_template_csv(const std::filesystem::path& path, const std::string& name,
+                                                double length_unit = 1.0);
+
 /// Writes the template's spheres in its principal frame (x,y,z,r in metres), with comment lines
 /// giving its name, volume and principal moments; atomically.
 void write_template_csv(const std::filesystem::path& path, const geometry::ClumpTemplate& clump);
