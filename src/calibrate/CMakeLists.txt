@@ -2,8 +2,9 @@
 # The paper's data (data/paper/) is compiled in, so the default campaign needs no data path.
 set(builtin_conditions ${PROJECT_SOURCE_DIR}/data/paper/table1_kinematic_cor.csv)
 set(builtin_parameters ${PROJECT_SOURCE_DIR}/data/paper/parameters.toml)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${builtin_conditions} ${builtin_parameters})
-foreach(kind CONDITIONS PARAMETERS)
+set(builtin_measurements ${PROJECT_SOURCE_DIR}/data/paper/experiment_post_collision.csv)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${builtin_conditions} ${builtin_parameters} ${builtin_measurements})
+foreach(kind CONDITIONS PARAMETERS MEASUREMENTS)
   string(TOLOWER ${kind} lower)
   file(READ ${builtin_${lower}} hex HEX)
   string(REGEX REPLACE "([0-9a-f][0-9a-f])" "0x\\1," CORDEM_BUILTIN_${kind} "${hex}")
@@ -18,6 +19,7 @@ cordem_module(calibrate
     golden_section.cpp
     inputs.cpp
     journal.cpp
+    measured_fit.cpp
     mpi_farm.cpp
     outputs.cpp
     progress.cpp

@@ -48,7 +48,7 @@ struct StageLog {
     std::vector<RepeatSet> sets = evaluate(requests);
     if (sets.size() != requests.size()) throw std::logic_error("evaluator returned the wrong number of results");
     for (std::size_t i = 0; i < requests.size(); ++i)
-      stages.push_back(StageResult{requests[i].stage, requests[i].input_cor, sets[i]});
+      stages.push_back(StageResult{requests[i].stage, requests[i].input_cor, sets[i], requests[i].variant});
     return sets;
   }
 };
@@ -143,11 +143,118 @@ void robust_method(ConditionResult& result, const MethodOptions& options, StageL
   result.ci = bootstrap_points(points, result.value, options.bootstrap_resamples, bootstrap_seed, options.confidence);
 }
 
+
+// Golden-section minimisation of f over [low, high] with `iterations` reductions after the first two points.
+template <class F>
+std::pair<double, double> golden_minimum(F f, double low, double high, int iterations) {
+  constexpr double kInvPhi = 0.6180339887498949;
+  double x1 = high - kInvPhi * (high - low), x2 = low + kInvPhi * (high - low);
+  double f1 = f(x1), f2 = f(x2);
+  for (int i = 0; i < iterations; ++i) {
+    if (f1 < f2) {
+      high = x2, x2 = x1, f2 = f1;
+      x1 = high - kInvPhi * (high - low);
+      f1 = f(x1);
+    } else {
+      low = x1, x1 = x2, f1 = f2;
+      x2 = low + kInvPhi * (high - low);
+      f2 = f(x2);
+    }
+  }
+  return f1 < f2 ? std::pair{x1, f1} : std::pair{x2, f2};
+}
+
+// The reference camera centre the fit simulations are measured with (ms); the fitted one replaces it afterwards.
+constexpr double kReferenceCameraCentreMs = 1.5;
+
+std::string pose_variant(double pitch_deg, double camera_centre_ms) {
+  return fmt::format("pitch={},pitch2={},camera-centre={}", io::format_double(pitch_deg), io::format_double(pitch_deg),
+                     io::format_double(camera_centre_ms));
+}
+
+// Per condition: the input COR and the mean long-axis pitch that make the simulated V_X and w_Y of both grains
+// match the measured ones (weighted by the experiment's sd), by alternating golden sections (COR, pitch, then both
+// again in narrower ranges), then the camera window from V_Z, then the verification at the optimum.
+void measured_method(ConditionResult& result, const MethodOptions& options, StageLog& log) {
+  const Condition& c = result.condition;
+  const auto m = measurements_for(options.measurements, c, options.measurements_source);
+  int evaluation = 0;
+  std::vector<std::pair<double, double>> cor_profile;  // (input COR, objective) at the final pitch
+  double pitch = options.initial_pitch_deg, cor = std::clamp(c.kinematic_cor_mean * 1.4, 0.05, 1.0);
+  const auto objective = [&](double e, double p) {
+    const auto sets = log.run({{fmt::format("measured_{}", ++evaluation), e, pose_variant(p, kReferenceCameraCentreMs)}});
+    return measured_objective(sets.front().evaluations, m);
+  };
+  struct Round {
+    bool cor;
+    double half_width;  // <= 0: the whole range
+    int iterations;
+  };
+  const Round rounds[] = {{true, 0, 10}, {false, 0, 10}, {true, 0.08, 8}, {false, 2.0, 8}, {true, 0.03, 6}};
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < std::size(rounds); ++k) {
+    const Round& r = rounds[k];
+    const bool last = k + 1 == std::size(rounds);
+    if (r.cor) {
+      const double lo = r.half_width > 0 ? std::max(0.02, cor - r.half_width) : 0.05;
+      const double hi = r.half_width > 0 ? std::min(1.0, cor + r.half_width) : 1.0;
+      const auto [x, fx] = golden_minimum([&](double e) {
+        const double v = objective(e, pitch);
+        if (last) cor_profile.emplace_back(e, v);
+        return v;
+      }, lo, hi, r.iterations);
+      cor = x, best = fx;
+    } else {
+      const double lo = r.half_width > 0 ? pitch - r.half_width : 2.0, hi = r.half_width > 0 ? pitch + r.half_width : 35.0;
+      const auto [x, fx] = golden_minimum([&](double p) { return objective(cor, p); }, lo, hi, r.iterations);
+      pitch = x, best = fx;
+    }
+  }
+  MeasuredFit fit;
+  fit.pitch_deg = pitch;
+  fit.objective = best;
+  // The camera centre from the reference runs at the optimum (the last request with these values is in the log).
+  const auto reference = log.run({{"measured_optimum", cor, pose_variant(pitch, kReferenceCameraCentreMs)}});
+  fit.camera_centre_ms = 1e3 * fitted_camera_centre(reference.front().evaluations, m, kReferenceCameraCentreMs * 1e-3);
+  fit.variant = pose_variant(pitch, fit.camera_centre_ms);
+  const auto verification = log.run({{"calibrated_input", cor, fit.variant}});
+  const auto& ev = verification.front().evaluations;
+  fit.comparisons = compare_with_measurements(ev, m);
+  std::vector<double> energetic;
+  for (const auto& e : ev)
+    if (std::isfinite(e.energetic)) energetic.push_back(e.energetic);
+  fit.energetic = mean_sd(energetic);
+  fit.energetic_valid = static_cast<int>(energetic.size());
+  // Profile interval of the COR at the fitted pose: the objective weights single repeats by the experiment's sd, so
+  // with R = 5 measured repeats its chi-square for the means is R times larger; 95 % is a rise of 3.84 / R.
+  const double rise = 3.84 / std::max(1, options.repeats);
+  if (cor_profile.size() >= 3) {
+    std::vector<double> x, y;
+    for (const auto& [e, v] : cor_profile) x.push_back(e), y.push_back(v);
+    const QuadraticFit q = fit_quadratic(x, y);
+    if (q.k[2] > 0) {
+      const double half = std::sqrt(rise / q.k[2]);
+      result.ci.low = std::max(0.0, cor - half);
+      result.ci.high = std::min(1.0, cor + half);
+    }
+  }
+  result.range = {std::max(0.02, cor - 0.03), std::min(1.0, cor + 0.03)};
+  result.status = CalibrationStatus::ok;
+  result.value = cor;
+  result.message = fmt::format(
+      "input COR {:.4f} at a long-axis pitch of {:.2f} deg (camera window centred {:.2f} ms after separation): "
+      "{} of 8 measured values inside mean +- 2 sd, mean relative error {:.2f} % on V_X, V_Z, w_Y; energetic COR of "
+      "the calibrated collision {:.4f} +- {:.4f} ({} of {} repeats)",
+      cor, pitch, fit.camera_centre_ms, fit.inside(), 100 * fit.mean_relative_error(), fit.energetic.mean,
+      fit.energetic.sd, fit.energetic_valid, ev.size());
+  result.measured = std::move(fit);
+}
+
 std::string hex_double(double v) { return fmt::format("{:a}", v); }
 
 // A simulation as payload lines (round-trip numbers), the only thing a worker rank receives.
 std::string simulation_payload(const Condition& c, double input_cor, int repeat, std::uint64_t seed) {
-  return fmt::format("impact_angle_deg={}\nimpact_velocity_m_s={}\nkinematic_cor_mean={}\nkinematic_cor_stdev={}\n"
+  return (c.model_variant.empty() ? std::string() : "model_variant=" + c.model_variant + "\n") + fmt::format("impact_angle_deg={}\nimpact_velocity_m_s={}\nkinematic_cor_mean={}\nkinematic_cor_stdev={}\n"
                      "line={}\ninput_cor={}\nrepeat={}\nseed={}\n",
                      io::format_double(c.impact_angle_deg), io::format_double(c.impact_velocity_m_s),
                      io::format_double(c.kinematic_cor_mean), io::format_double(c.kinematic_cor_stdev), c.line,
@@ -172,7 +279,28 @@ std::uint64_t bootstrap_seed_for(std::uint64_t campaign_seed, const Condition& c
 
 }  // namespace
 
-std::string_view to_string(Method m) { return m == Method::paper ? "paper" : "robust"; }
+std::string_view to_string(Method m) {
+  switch (m) {
+    case Method::paper: return "paper";
+    case Method::robust: return "robust";
+    case Method::measured: return "measured";
+  }
+  return "paper";
+}
+
+int MeasuredFit::inside() const {
+  int n = 0;
+  for (const auto& c : comparisons) n += c.inside ? 1 : 0;
+  return n;
+}
+
+double MeasuredFit::mean_relative_error() const {
+  double sum = 0;
+  int n = 0;
+  for (const auto& c : comparisons)
+    if (c.quantity != "vy") sum += c.relative_error, ++n;
+  return n > 0 ? sum / n : std::numeric_limits<double>::quiet_NaN();
+}
 std::string_view to_string(CorDefinition c) {
   return c == CorDefinition::energetic ? "energetic" : "energetic_direct_work";
 }
@@ -209,6 +337,10 @@ ConditionResult calibrate_condition(const Condition& condition, const MethodOpti
   ConditionResult result;
   result.condition = condition;
   StageLog log{evaluate, result.stages};
+  if (options.method == Method::measured) {
+    measured_method(result, options, log);
+    return result;  // its verification runs at the calibrated pose and camera window already
+  }
   if (options.method == Method::paper)
     paper_method(result, options, log, bootstrap_seed);
   else
@@ -220,6 +352,7 @@ ConditionResult calibrate_condition(const Condition& condition, const MethodOpti
 long planned_simulations(const MethodOptions& o) {
   const long per_point = o.repeats;
   if (o.method == Method::paper) return per_point * (1 + 2L * o.golden_iterations + o.sweep_points + 1);
+  if (o.method == Method::measured) return per_point * (12 + 12 + 10 + 10 + 8 + 2);  // golden rounds, optimum, verification
   return per_point * (1 + 2 + 6 + 1);  // kinematic, start, ~6 steps, verification
 }
 
@@ -242,7 +375,10 @@ std::string campaign_manifest(const CampaignInputs& inputs, const CampaignOption
   out += fmt::format("cor={}\n", to_string(m.cor));
   out += fmt::format("repeats={}\n", m.repeats);
   out += fmt::format("seed={}\n", options.seed);
-  if (m.method == Method::paper) {
+  if (m.method == Method::measured) {
+    out += fmt::format("measurements_sha256={}\n", m.measurements_sha256);
+    out += fmt::format("initial_pitch_deg={}\n", io::format_double(m.initial_pitch_deg));
+  } else if (m.method == Method::paper) {
     out += fmt::format("golden_iterations={}\n", m.golden_iterations);
     out += fmt::format("sweep_points={}\n", m.sweep_points);
   } else {
@@ -273,6 +409,7 @@ TaskEvaluator simulation_evaluator(ForwardModel model) {
     c.kinematic_cor_mean = payload_value<double>(kv, "kinematic_cor_mean");
     c.kinematic_cor_stdev = payload_value<double>(kv, "kinematic_cor_stdev");
     c.line = payload_value<long>(kv, "line");
+    if (const auto it = kv.find("model_variant"); it != kv.end()) c.model_variant = it->second;
     const auto input_cor = payload_value<double>(kv, "input_cor");
     const auto repeat = payload_value<int>(kv, "repeat");
     const auto seed = payload_value<std::uint64_t>(kv, "seed");
@@ -307,11 +444,13 @@ CampaignRun run_campaign(const CampaignInputs& inputs, const CampaignOptions& op
   // of the previous one) and spends its time waiting; the pool does the simulating.
   for (std::size_t i = 0; i < n; ++i) {
     drivers.emplace_back([&, i] {
-      const Condition& c = inputs.conditions[i];
+      const Condition& base = inputs.conditions[i];
       ConditionEvaluator evaluate = [&](const std::vector<StageRequest>& requests) {
         std::vector<Task> sims;
         for (const auto& req : requests)
           for (int r = 0; r < m.repeats; ++r) {
+            Condition c = base;
+            c.model_variant = req.variant;
             const std::uint64_t seed = repeat_seed(options.seed, c, r);
             Task s;
             s.description = fmt::format(
@@ -321,13 +460,15 @@ CampaignRun run_campaign(const CampaignInputs& inputs, const CampaignOptions& op
                 io::format_double(c.impact_velocity_m_s), io::format_double(c.kinematic_cor_mean),
                 io::format_double(c.kinematic_cor_stdev), io::format_double(req.input_cor), hex_double(req.input_cor), r,
                 seed);
+            // Only a request with its own model options has them in its key: the other keys stay as they were.
+            if (!req.variant.empty()) s.description += fmt::format("model_variant={}\n", req.variant);
             s.key = Sha256::hex(s.description);
             s.payload = simulation_payload(c, req.input_cor, r, seed);
             s.affinity = {fmt::format("{},{}", io::format_double(c.impact_angle_deg),
                                       io::format_double(c.impact_velocity_m_s)),
                           r};
-            s.label = fmt::format("{} deg, {} m/s, input COR {}, repeat {}", c.impact_angle_deg,
-                                  c.impact_velocity_m_s, req.input_cor, r);
+            s.label = fmt::format("{} deg, {} m/s, input COR {}{}, repeat {}", c.impact_angle_deg,
+                                  c.impact_velocity_m_s, req.input_cor, req.variant.empty() ? "" : " (" + req.variant + ")", r);
             sims.push_back(std::move(s));
           }
         const auto texts = scheduler.run(sims);
@@ -338,13 +479,13 @@ CampaignRun run_campaign(const CampaignInputs& inputs, const CampaignOptions& op
             const auto ev = parse_evaluation(texts[idx]);
             if (!ev) throw std::runtime_error(fmt::format("incomplete result for {}", sims[idx].label));
             out[q].evaluations.push_back(*ev);
-            out[q].seeds.push_back(repeat_seed(options.seed, c, r));
+            out[q].seeds.push_back(repeat_seed(options.seed, base, r));
             out[q].keys.push_back(sims[idx].key);
           }
         return out;
       };
       try {
-        run.results[i] = calibrate_condition(c, m, evaluate, bootstrap_seed_for(options.seed, c));
+        run.results[i] = calibrate_condition(base, m, evaluate, bootstrap_seed_for(options.seed, base));
         progress.plan(run.results[i].simulations() - planned_simulations(m), false);
       } catch (...) {
         errors[i] = std::current_exception();

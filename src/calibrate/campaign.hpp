@@ -7,6 +7,7 @@
 #include "calibrate/forward_model.hpp"
 #include "calibrate/golden_section.hpp"
 #include "calibrate/inputs.hpp"
+#include "calibrate/measured_fit.hpp"
 #include "calibrate/progress.hpp"
 #include "calibrate/quadratic_fit.hpp"
 #include "calibrate/root_finder.hpp"
@@ -21,7 +22,7 @@
 
 namespace cordem::calibrate {
 
-enum class Method { paper, robust };
+enum class Method { paper, robust, measured };
 /// Which COR of the analyser the calibration makes reproduce itself (METHOD.md section 2).
 enum class CorDefinition { energetic, energetic_direct_work };
 
@@ -39,12 +40,25 @@ struct MethodOptions {
   int bootstrap_resamples = 1000;
   double confidence = 0.95;
   RobustOptions robust;
+  /// Measured method: the experiment's post-collision velocities (the paper's Tables 5-8) and their file name.
+  std::vector<GrainMeasurement> measurements;
+  std::string measurements_source;
+  std::string measurements_sha256;
+  double initial_pitch_deg = 17.0;  ///< where the pose search starts (front-view long-axis angle)
 };
+
+/// Mean and sample standard deviation (NaN for fewer than 2 values).
+struct MeanSd {
+  double mean = std::numeric_limits<double>::quiet_NaN();
+  double sd = std::numeric_limits<double>::quiet_NaN();
+};
+MeanSd mean_sd(const std::vector<double>& values);
 
 /// One input COR to simulate for R repeats; `stage` names its role in trace.csv.
 struct StageRequest {
   std::string stage;
   double input_cor = 0.0;
+  std::string variant;  ///< model options of this request (Condition::model_variant)
 };
 
 /// The R repeats of one input: evaluations, seeds and journal keys, in repeat order.
@@ -62,6 +76,20 @@ struct StageResult {
   std::string stage;
   double input_cor = 0.0;
   RepeatSet repeats;
+  std::string variant;
+};
+
+/// What the measured method found for one condition (docs/calibration.md, `--method measured`).
+struct MeasuredFit {
+  double pitch_deg = std::numeric_limits<double>::quiet_NaN();         ///< mean long-axis angle at impact
+  double camera_centre_ms = std::numeric_limits<double>::quiet_NaN();  ///< window centre after separation
+  double objective = std::numeric_limits<double>::quiet_NaN();         ///< weighted squared error at the optimum
+  MeanSd energetic;        ///< energetic COR of the calibrated collision over the verification repeats
+  int energetic_valid = 0;  ///< repeats with an energetic COR
+  std::string variant;     ///< the model options of the calibrated collision
+  std::vector<MeasuredComparison> comparisons;  ///< the verification against the experiment
+  int inside() const;
+  double mean_relative_error() const;  ///< over V_X, V_Z and w_Y of both grains
 };
 
 struct GoldenIteration {
@@ -72,12 +100,6 @@ struct GoldenIteration {
   Interval next;
 };
 
-/// Mean and sample standard deviation (NaN for fewer than 2 values).
-struct MeanSd {
-  double mean = std::numeric_limits<double>::quiet_NaN();
-  double sd = std::numeric_limits<double>::quiet_NaN();
-};
-MeanSd mean_sd(const std::vector<double>& values);
 
 struct ConditionResult {
   Condition condition;
@@ -92,6 +114,7 @@ struct ConditionResult {
   std::vector<GoldenIteration> golden;
   std::vector<RobustStep> robust_steps;
   std::vector<StageResult> stages;  ///< every simulated input, in request order
+  std::optional<MeasuredFit> measured;  ///< measured method only
   /// Simulations of this condition (distinct input and repeat pairs).
   long simulations() const;
   const StageResult* stage(std::string_view name) const;

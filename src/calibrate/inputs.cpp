@@ -85,6 +85,54 @@ InputFile read_parameters_file(const std::string& path) {
   return make_input(path, read_file(path));
 }
 
+InputFile read_measurements_file(const std::string& path) {
+  if (path.empty()) return make_input(kBuiltinMeasurementsName, std::string(builtin_measurements_csv()));
+  return make_input(path, read_file(path));
+}
+
+std::vector<GrainMeasurement> parse_measurements(const InputFile& file) {
+  const io::CsvTable table = io::CsvTable::parse(file.content, file.path);
+  const std::size_t c_angle = table.column("impact_angle_deg");
+  const std::size_t c_velocity = table.column("impact_velocity_m_s");
+  const std::size_t c_grain = table.column("grain");
+  struct Quantity {
+    const char* name;
+    MeasuredValue GrainMeasurement::* field;
+  };
+  const Quantity quantities[] = {{"vx_m_s", &GrainMeasurement::vx}, {"vy_m_s", &GrainMeasurement::vy},
+                                 {"vz_m_s", &GrainMeasurement::vz}, {"wy_rad_s", &GrainMeasurement::wy}};
+  std::vector<std::pair<std::size_t, std::size_t>> columns;
+  for (const auto& q : quantities)
+    columns.emplace_back(table.column(std::string(q.name) + "_mean"), table.column(std::string(q.name) + "_sd"));
+  if (table.rows() == 0) throw InputError(file.path, 0, "", "no measurements: the file has a header but no data rows");
+  std::vector<GrainMeasurement> out;
+  for (std::size_t row = 0; row < table.rows(); ++row) {
+    GrainMeasurement m;
+    m.line = table.line_of(row);
+    m.impact_angle_deg = table.number(row, c_angle);
+    m.impact_velocity_m_s = table.number(row, c_velocity);
+    const double grain = table.number(row, c_grain);
+    if (grain != 1.0 && grain != 2.0)
+      throw InputError(file.path, m.line, "grain", fmt::format("must be 1 or 2, got {}", table.cell(row, c_grain)));
+    m.grain = static_cast<int>(grain);
+    for (std::size_t q = 0; q < columns.size(); ++q) {
+      MeasuredValue& v = m.*quantities[q].field;
+      v.mean = table.number(row, columns[q].first);
+      v.sd = table.number(row, columns[q].second);
+      if (!(v.sd > 0.0))
+        throw InputError(file.path, m.line, std::string(quantities[q].name) + "_sd",
+                         fmt::format("must be > 0 (it weights the fit), got {}", v.sd));
+    }
+    for (const GrainMeasurement& prev : out)
+      if (prev.impact_angle_deg == m.impact_angle_deg && prev.impact_velocity_m_s == m.impact_velocity_m_s &&
+          prev.grain == m.grain)
+        throw InputError(file.path, m.line, "", fmt::format("duplicate measurement ({} deg, {} m/s, grain {}): already on line {}",
+                                                            m.impact_angle_deg, m.impact_velocity_m_s, m.grain, prev.line));
+    out.push_back(m);
+  }
+  return out;
+}
+
 std::vector<Condition> parse_conditions(const InputFile& file) {
   const io::CsvTable table = io::CsvTable::parse(file.content, file.path);
   const std::size_t c_angle = table.column("impact_angle_deg");

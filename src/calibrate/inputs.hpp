@@ -21,12 +21,35 @@ struct InputFile {
 /// The paper's data compiled into the program (data/paper/ of the source tree).
 std::string_view builtin_conditions_csv();
 std::string_view builtin_parameters_toml();
+std::string_view builtin_measurements_csv();
+inline constexpr const char* kBuiltinMeasurementsName = "builtin:data/paper/experiment_post_collision.csv";
 inline constexpr const char* kBuiltinConditionsName = "builtin:data/paper/table1_kinematic_cor.csv";
 inline constexpr const char* kBuiltinParametersName = "builtin:data/paper/parameters.toml";
 
 /// Reads `path`, or the built-in file when path is empty. Throws InputError if unreadable.
 InputFile read_conditions_file(const std::string& path);
 InputFile read_parameters_file(const std::string& path);
+InputFile read_measurements_file(const std::string& path);
+
+/// Mean and standard deviation of a measured quantity over the experiment's repeats.
+struct MeasuredValue {
+  double mean = 0.0;
+  double sd = 0.0;
+};
+
+/// One grain's measured post-collision velocities at one condition (the paper's Tables 5-8, experiment
+/// columns): magnitudes as printed, the paper states no sign convention.
+struct GrainMeasurement {
+  double impact_angle_deg = 0.0, impact_velocity_m_s = 0.0;
+  int grain = 1;
+  MeasuredValue vx, vy, vz, wy;  ///< m/s, m/s, m/s, rad/s
+  long line = 0;
+};
+
+/// Parses columns impact_angle_deg, impact_velocity_m_s, grain (1 or 2), and vx_m_s, vy_m_s, vz_m_s, wy_rad_s each
+/// as _mean and _sd. Throws InputError for a missing column, a bad value (sd must be > 0: it weights the fit), an
+/// unknown grain and a duplicate (condition, grain).
+std::vector<GrainMeasurement> parse_measurements(const InputFile& file);
 
 /// Parses the conditions: columns impact_angle_deg, impact_velocity_m_s, kinematic_cor_mean,
 /// kinematic_cor_stdev (others ignored). Throws InputError for a missing column, a value out of

@@ -81,11 +81,25 @@ std::string calibration_csv(const std::vector<ConditionResult>& results, const M
       {"impact_angle_deg", "impact_velocity_m_s", "kinematic_cor_mean", "kinematic_cor_stdev", "method", "cor",
        "status", "calibrated_cor", "range_low", "range_high", "ci_level", "ci_low", "ci_high", "ci_resamples",
        "ci_failed", "fit_k2", "fit_k1", "fit_k0", "fit_k2_se", "fit_k1_se", "fit_k0_se", "fit_r_squared",
-       "fixed_points", "fixed_points_in_range", "simulations"});
+       "fixed_points", "fixed_points_in_range", "simulations", "energetic_cor", "energetic_cor_sd",
+       "energetic_cor_valid", "pitch_deg", "camera_centre_ms", "fit_objective", "values_inside", "values_compared",
+       "mean_relative_error"});
   for (const auto& r : results) {
     const auto& c = r.condition;
     const bool fit = r.fit.has_value();
     const double nan = std::numeric_limits<double>::quiet_NaN();
+    // The energetic COR of the calibrated collision: the measured method's verification, or the others' calibrated
+    // input (the value that reproduces itself).
+    MeanSd energetic;
+    int valid = 0;
+    if (const StageResult* v = r.stage("calibrated_input")) {
+      std::vector<double> e;
+      for (const auto& ev : v->repeats.evaluations)
+        if (std::isfinite(ev.energetic)) e.push_back(ev.energetic);
+      energetic = mean_sd(e);
+      valid = static_cast<int>(e.size());
+    }
+    const MeasuredFit* mf = r.measured ? &*r.measured : nullptr;
     out += io::csv_line({num(c.impact_angle_deg), num(c.impact_velocity_m_s), num(c.kinematic_cor_mean),
                          num(c.kinematic_cor_stdev), std::string(to_string(options.method)),
                          std::string(to_string(options.cor)), std::string(to_string(r.status)), num(r.value),
@@ -94,7 +108,11 @@ std::string calibration_csv(const std::vector<ConditionResult>& results, const M
                          num(fit ? r.fit->k[1] : nan), num(fit ? r.fit->k[0] : nan),
                          num(fit ? r.fit->standard_error[2] : nan), num(fit ? r.fit->standard_error[1] : nan),
                          num(fit ? r.fit->standard_error[0] : nan), num(fit ? r.fit->r_squared : nan),
-                         join(r.roots, ";"), join(r.roots_in_range, ";"), std::to_string(r.simulations())});
+                         join(r.roots, ";"), join(r.roots_in_range, ";"), std::to_string(r.simulations()),
+                         num(energetic.mean), num(energetic.sd), std::to_string(valid), num(mf ? mf->pitch_deg : nan),
+                         num(mf ? mf->camera_centre_ms : nan), num(mf ? mf->objective : nan),
+                         mf ? std::to_string(mf->inside()) : "", mf ? std::to_string(mf->comparisons.size()) : "",
+                         num(mf ? mf->mean_relative_error() : nan)});
   }
   return out;
 }
@@ -103,7 +121,7 @@ std::string trace_csv(const std::vector<ConditionResult>& results) {
   std::string out = io::csv_line({"impact_angle_deg", "impact_velocity_m_s", "stage", "input_cor", "repeat", "seed",
                                   "energetic", "energetic_direct_work", "kinematic", "kinematic_centroid", "kinetic",
                                   "v1x", "v1y", "v1z", "w1x", "w1y", "w1z", "v2x", "v2y", "v2z", "w2x", "w2y", "w2z",
-                                  "steps", "key"});
+                                  "steps", "key", "model_variant"});
   for (const auto& r : results)
     for (const auto& s : r.stages)
       for (std::size_t i = 0; i < s.repeats.evaluations.size(); ++i) {
@@ -117,6 +135,7 @@ std::string trace_csv(const std::vector<ConditionResult>& results) {
           for (double x : *v) row.push_back(num(x));
         row.push_back(std::to_string(e.steps));
         row.push_back(i < s.repeats.keys.size() ? s.repeats.keys[i] : "");
+        row.push_back(s.variant);
         out += io::csv_line(row);
       }
   return out;
@@ -139,6 +158,20 @@ std::string verification_csv(const std::vector<ConditionResult>& results) {
                              std::to_string(g + 1), num(v[0]), num(v[1]), num(v[2]), num(w[1])});
       }
     }
+  }
+  return out;
+}
+
+// The measured method's verification against the experiment: one row per condition, grain and quantity.
+std::string measured_comparison_csv(const std::vector<ConditionResult>& results) {
+  std::string out = io::csv_line({"impact_angle_deg", "impact_velocity_m_s", "grain", "quantity", "simulated_mean",
+                                  "simulated_sd", "measured_mean", "measured_sd", "inside_2sd", "relative_error"});
+  for (const auto& r : results) {
+    if (!r.measured) continue;
+    for (const auto& c : r.measured->comparisons)
+      out += io::csv_line({num(r.condition.impact_angle_deg), num(r.condition.impact_velocity_m_s), std::to_string(c.grain),
+                           c.quantity, num(c.simulated), num(c.simulated_sd), num(c.measured_mean), num(c.measured_sd),
+                           c.inside ? "1" : "0", num(c.relative_error)});
   }
   return out;
 }
@@ -238,6 +271,19 @@ std::string summary_json(const CampaignInputs& inputs, const CampaignOptions& op
     c["kinematic_input"] = stage_summary(r.stage("kinematic_input"), m.cor);
     c["calibrated_input"] = stage_summary(r.stage("calibrated_input"), m.cor);
     c["simulations"] = r.simulations();
+    if (r.measured) {
+      const MeasuredFit& f = *r.measured;
+      c["measured"] = {{"pitch_deg", jnum(f.pitch_deg)}, {"camera_centre_ms", jnum(f.camera_centre_ms)},
+                       {"objective", jnum(f.objective)}, {"energetic_cor", jnum(f.energetic.mean)},
+                       {"energetic_cor_sd", jnum(f.energetic.sd)}, {"energetic_cor_valid", f.energetic_valid},
+                       {"values_inside", f.inside()}, {"values_compared", f.comparisons.size()},
+                       {"mean_relative_error", jnum(f.mean_relative_error())}, {"model_variant", f.variant},
+                       {"collide_command",
+                        fmt::format("cordem collide --angle {} --velocity {} --cor {} --pitch {} --camera-centre {} "
+                                    "--repeats {}", r.condition.impact_angle_deg, r.condition.impact_velocity_m_s,
+                                    io::format_double(r.value), io::format_double(f.pitch_deg),
+                                    io::format_double(f.camera_centre_ms), m.repeats)}};
+    }
     conditions.push_back(c);
   }
   j["conditions"] = conditions;
@@ -306,6 +352,8 @@ std::string report_md(const CampaignInputs& inputs, const CampaignOptions& optio
 void write_outputs(const std::filesystem::path& dir, const CampaignInputs& inputs, const CampaignOptions& options,
                    const ForwardModelInfo& model, const std::vector<ConditionResult>& results) {
   write_file_atomic(dir / "calibration.csv", calibration_csv(results, options.method));
+  if (options.method.method == Method::measured)
+    write_file_atomic(dir / "measured_comparison.csv", measured_comparison_csv(results));
   write_file_atomic(dir / "trace.csv", trace_csv(results));
   write_file_atomic(dir / "input_vs_calculated.csv", input_vs_calculated_csv(results, options.method));
   write_file_atomic(dir / "verification.csv", verification_csv(results));

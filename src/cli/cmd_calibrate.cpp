@@ -22,6 +22,7 @@ namespace {
 struct CalibrateArgs {
   std::string conditions;
   std::string params;
+  std::string measurements;
   std::string method = "paper";
   std::string cor = "energetic";
   int repeats = 5;
@@ -78,7 +79,14 @@ Prepared prepare(const CalibrateArgs& a, int jobs) {
   validate_parameters(inputs.parameters_file);
 
   CampaignOptions& options = p.options;
-  options.method.method = a.method == "robust" ? Method::robust : Method::paper;
+  options.method.method = a.method == "robust" ? Method::robust : a.method == "measured" ? Method::measured : Method::paper;
+  if (options.method.method == Method::measured) {
+    const InputFile measurements = read_measurements_file(a.measurements);
+    options.method.measurements = parse_measurements(measurements);
+    options.method.measurements_source = measurements.path;
+    options.method.measurements_sha256 = measurements.sha256;
+    for (const Condition& c : inputs.conditions) (void)measurements_for(options.method.measurements, c, measurements.path);
+  }
   options.method.cor = a.cor == "energetic" ? CorDefinition::energetic : CorDefinition::energetic_direct_work;
   options.method.repeats = a.repeats;
   options.method.golden_iterations = a.golden_iterations;
@@ -151,8 +159,12 @@ const RegisterCommand kRegister([](CLI::App& app) {
                   "Conditions CSV (impact_angle_deg, impact_velocity_m_s, kinematic_cor_mean, kinematic_cor_stdev); "
                   "default: the paper's Table 1, built in");
   cmd->add_option("--params", args->params, "Parameters TOML (materials, interactions); default: the paper's, built in");
-  cmd->add_option("--method", args->method, "paper: golden section + quadratic fit; robust: bracketing root finder")
-      ->check(CLI::IsMember({"paper", "robust"}))
+  cmd->add_option("--measurements", args->measurements,
+                  "Measured post-collision velocities for --method measured (default: the paper's Tables 5-8, built in)");
+  cmd->add_option("--method", args->method,
+                  "paper: golden section + quadratic fit; robust: bracketing root finder; measured: fit the measured "
+                  "post-collision velocities")
+      ->check(CLI::IsMember({"paper", "robust", "measured"}))
       ->capture_default_str();
   cmd->add_option("--cor", args->cor, "COR that must reproduce itself: energetic (the paper's impulse form) or "
                                       "energetic-direct-work (the work integral)")

@@ -2,11 +2,13 @@
 // SPDX-FileCopyrightText: cordem developers
 // `cordem collide`: the paper's grain-grain collision test for one impact condition, with repeats.
 #include "analysis/collision_json.hpp"
+#include "calibrate/campaign.hpp"
 #include "calibrate/inputs.hpp"
 #include "cli/command_registry.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "io/template_csv.hpp"
+#include "scene/collision_options.hpp"
 #include "scene/collision_test.hpp"
 
 #include <fmt/format.h>
@@ -15,6 +17,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <map>
 
 namespace cordem::cli {
 namespace {
@@ -23,7 +26,7 @@ struct CollideOptions {
   double angle_deg = 0;
   double velocity = 0;
   std::optional<double> cor;
-  std::string mode = "rig";
+  std::string mode = "direct";
   int repeats = 1;
   std::uint64_t seed = 1;
   std::string out;
@@ -34,6 +37,7 @@ struct CollideOptions {
   bool perturb_set = false;
   double post_window = 2e-3;
   bool no_fast_forward = false;
+  std::map<std::string, std::string> collision_options;  // scene::collision_options() given on the command line
 };
 
 // Scalars over repeats as {"mean", "sd"} (sample sd); a single run stays a plain value.
@@ -94,6 +98,7 @@ void run_collide(const CollideOptions& o) {
   config.rig.d = o.d_mm * 1e-3;
   config.post_window = o.post_window;
   config.fast_forward = !o.no_fast_forward;
+  for (const auto& [name, value] : o.collision_options) scene::set_collision_option(config, name, value, "--" + name);
   for (const auto& [v, name] : {std::pair{o.b_mm, "--b"}, {o.c_mm, "--c"}, {o.d_mm, "--d"}})
     if (!(v > 0)) throw InputError(name, 0, "", "must be a positive length (mm)");
   const auto start = std::chrono::steady_clock::now();
@@ -109,7 +114,11 @@ void run_collide(const CollideOptions& o) {
 
   std::vector<scene::CollisionTestResult> runs;
   for (int r = 0; r < o.repeats; ++r) {
-    config.seed = o.seed + static_cast<std::uint64_t>(r);
+    // The campaign's repeat seeds (calibrate::repeat_seed), so a calibrated input reruns the campaign's repeats.
+    calibrate::Condition condition;
+    condition.impact_angle_deg = o.angle_deg;
+    condition.impact_velocity_m_s = o.velocity;
+    config.seed = calibrate::repeat_seed(o.seed, condition, r);
     runs.push_back(scene::run_collision_test(config));
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -129,6 +138,7 @@ void run_collide(const CollideOptions& o) {
   nlohmann::json j;
   j["input"] = {{"angle_deg", o.angle_deg}, {"velocity_m_s", o.velocity}, {"cor", cor}, {"mode", o.mode},
                 {"repeats", o.repeats}, {"seed", o.seed}};
+  for (const auto& [name, value] : scene::collision_option_values(config)) j["input"]["collision_options"][name] = value;
   j["rig"] = {{"a_mm", config.rig.a * 1e3}, {"b_mm", config.rig.b * 1e3}, {"c_mm", config.rig.c * 1e3},
               {"d_mm", config.rig.d * 1e3}, {"beta_deg", config.rig.beta_deg}};
   j["impact"] = {{"velocity_m_s", scal([](const R& r) { return r.impact.velocity; })},
@@ -199,6 +209,10 @@ const RegisterCommand reg{[](CLI::App& app) {
   cmd->add_option("--d", o->d_mm, "Rig: plate thickness (mm)");
   cmd->add_option("--beta", o->beta_deg, "Rig: plate angle (deg); with --a skips the rig search");
   cmd->add_option("--post-window", o->post_window, "Camera window after separation for Eq. 37-40 (s)");
+  for (const auto& option : scene::collision_options())
+    cmd->add_option_function<std::string>(
+        std::string("--") + option.name, [o, name = std::string(option.name)](const std::string& v) { o->collision_options[name] = v; },
+        option.help);
   cmd->callback([o] { run_collide(*o); });
 }};
 

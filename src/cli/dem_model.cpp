@@ -6,6 +6,7 @@
 // (reuse=0 runs every simulation in full instead).
 #include "calibrate/forward_model.hpp"
 #include "core/error.hpp"
+#include "scene/collision_options.hpp"
 #include "scene/collision_test.hpp"
 
 #include <fmt/format.h>
@@ -25,6 +26,17 @@ class DemModel {
   DemModel(scene::CollisionTestConfig base, bool reuse_approach)
       : base_(std::move(base)), reuse_approach_(reuse_approach) {}
 
+  /// Applies "name=value,..." collision-test options (scene::collision_options()).
+  static void apply_options(scene::CollisionTestConfig& config, const std::string& options, const std::string& source) {
+    std::stringstream items(options);
+    for (std::string item; std::getline(items, item, ',');) {
+      if (item.empty()) continue;
+      const auto eq = item.find('=');
+      if (eq == std::string::npos) throw InputError(source, 0, item, "expected name=value");
+      scene::set_collision_option(config, item.substr(0, eq), item.substr(eq + 1), source);
+    }
+  }
+
   calibrate::Evaluation evaluate(const calibrate::Condition& c, double input_cor, int repeat, std::uint64_t seed) {
     scene::CollisionTestConfig config = base_;
     config.impact_angle_deg = c.impact_angle_deg;
@@ -35,6 +47,7 @@ class DemModel {
     }
     config.perturb = true;
     config.seed = seed;
+    apply_options(config, c.model_variant, "model variant");
     scene::CollisionTestResult r;
     if (reuse_approach_) {
       const scene::Approach& approach = approach_for(config, repeat);
@@ -78,7 +91,8 @@ class DemModel {
   }
 
   const scene::Approach& approach_for(const scene::CollisionTestConfig& config, int repeat) {
-    const auto key = std::make_tuple(config.impact_angle_deg, config.impact_velocity, repeat, config.seed);
+    const auto key = std::make_tuple(config.impact_angle_deg, config.impact_velocity, repeat, config.seed,
+                                     scene::collision_options_identity(config));
     return once(approaches_, key, [config] { return scene::run_approach(config); });
   }
 
@@ -86,14 +100,14 @@ class DemModel {
   bool reuse_approach_ = true;
   std::mutex mutex_;
   std::map<std::pair<double, double>, std::shared_future<scene::RigGeometry>> rigs_;
-  std::map<std::tuple<double, double, int, std::uint64_t>, std::shared_future<scene::Approach>> approaches_;
+  std::map<std::tuple<double, double, int, std::uint64_t, std::string>, std::shared_future<scene::Approach>> approaches_;
 };
 
 calibrate::ForwardModelInfo make_dem_model(const calibrate::ModelContext& ctx) {
   scene::CollisionTestConfig base;
   base.materials = scene::read_collision_materials(ctx.parameters_text, ctx.parameters_path);
   base.grain = scene::default_grain();
-  std::string mode = "rig";
+  std::string mode = "direct";
   bool reuse = true;
   std::stringstream options(ctx.options);
   for (std::string item; std::getline(options, item, ',');) {
@@ -114,7 +128,8 @@ calibrate::ForwardModelInfo make_dem_model(const calibrate::ModelContext& ctx) {
     }
     else if (key == "reuse") reuse = flag();
     else if (key == "fast_forward") base.fast_forward = flag();
-    else throw InputError("--model", 0, key, "unknown dem option (known: mode=rig|direct, b_mm=..., reuse=0|1, fast_forward=0|1)");
+    else if (scene::is_collision_option(key)) scene::set_collision_option(base, key, value, "--model");
+    else throw InputError("--model", 0, key, "unknown dem option (known: mode=rig|direct, b_mm=..., reuse=0|1, fast_forward=0|1 and the collision-test options of cordem collide: yaw, pitch, pose, scatter-position, ...)");
   }
   base.mode = mode == "rig" ? scene::CollisionMode::rig : scene::CollisionMode::direct;
   auto model = std::make_shared<DemModel>(base, reuse);
@@ -123,11 +138,9 @@ calibrate::ForwardModelInfo make_dem_model(const calibrate::ModelContext& ctx) {
     return model->evaluate(c, e, repeat, seed);
   };
   // Anything that changes results belongs in the identity (it keys the journal); reuse does not (tested bit-identical).
-  info.identity = fmt::format("dem-2;mode={};ff={};b={};grain={};dt={};sample={};post={};perturb={},{},{}", mode,
-                              base.fast_forward ? 1 : 0, base.rig.b,
-                              base.grain->name, base.materials.time_step, base.materials.sample_interval,
-                              base.post_window, base.perturbation.position_sd, base.perturbation.yaw_sd_deg,
-                              base.perturbation.tilt_sd_deg);
+  info.identity = fmt::format("dem-3;mode={};ff={};b={};grain={};dt={};sample={};post={};{}", mode,
+                              base.fast_forward ? 1 : 0, base.rig.b, base.grain->name, base.materials.time_step,
+                              base.materials.sample_interval, base.post_window, scene::collision_options_identity(base));
   return info;
 }
 

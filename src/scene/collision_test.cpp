@@ -150,20 +150,54 @@ struct Pose {
   Mat3 rotation;
 };
 
-// Start pose of grain 1 (left) in the rig, perturbed when asked; grain 2 uses the mirror of its own draw.
-Pose rig_start_pose(const CollisionTestConfig& config, NormalDeviates* noise) {
+// One grain's rotation from its attitude, in the frame of its own (left-hand) plate: lying on the broad face, yawed
+// about the plate normal, rolled about the long axis and, in direct mode, pitched about Y. Scatter draws are taken
+// in a fixed order (along, across, yaw, roll, pitch) so a pose option never shifts the others' deviates.
+struct PoseDraw {
+  double along = 0, across = 0, yaw_deg = 0, roll_deg = 0, pitch_deg = 0;
+};
+
+PoseDraw draw_scatter(const Perturbation& p, NormalDeviates* noise) {
+  PoseDraw d;
+  if (!noise) return d;
+  d.along = p.position_sd * noise->next();
+  d.across = p.position_sd * noise->next();
+  d.yaw_deg = p.yaw_sd_deg * noise->next();
+  d.roll_deg = p.tilt_sd_deg * noise->next();
+  d.pitch_deg = p.pitch_sd_deg * noise->next();
+  return d;
+}
+
+// Direct mode (with_pitch) lays the grain on a virtual plate at its pitch angle instead of the real plate's.
+Mat3 attitude_rotation(const RigGeometry& rig, const GrainAttitude& a, const PoseDraw& d, bool with_pitch) {
+  RigGeometry tilted = rig;
+  if (with_pitch) tilted.beta_deg = (std::isfinite(a.pitch_deg) ? a.pitch_deg : rig.beta_deg) + d.pitch_deg;
+  const PlateFrame f = left_plate(tilted);
+  const Mat3 rest = resting_pose(f, a.narrow_end_first);
+  return Eigen::AngleAxisd((a.yaw_deg + d.yaw_deg) * kDeg, f.normal).toRotationMatrix() * rest *
+         Eigen::AngleAxisd((a.roll_deg + d.roll_deg) * kDeg, Vec3::UnitX()).toRotationMatrix();
+}
+
+const Mat3 kHalfTurn = Vec3(-1, -1, 1).asDiagonal();  // rotation by pi about the vertical Z axis
+
+// Grain 2's rotation from a rotation built in the left plate's frame: the mirror image, or (posed on its own) the
+// half turn about Z, which looks mirrored in the front view but keeps the sense of yaw and roll.
+Mat3 second_grain_rotation(const CollisionTestConfig& config, const Mat3& left_frame_rotation);
+
+GrainAttitude attitude_of(const CollisionTestConfig& config, int grain) {
+  return grain == 0 ? config.pose.grain1 : config.pose.second();
+}
+
+// Start pose of grain `grain` (0 left, 1 right) lying on its plate in the rig, with its scatter draw when asked.
+Pose rig_start_pose(const CollisionTestConfig& config, int grain, NormalDeviates* noise) {
   const PlateFrame f = left_plate(config.rig);
-  Mat3 r = resting_pose(f, config.narrow_end_first);
-  Vec3 along = -config.rig.a * f.downhill;
-  if (noise) {
-    const Perturbation& p = config.perturbation;
-    along += p.position_sd * noise->next() * f.downhill + p.position_sd * noise->next() * Vec3::UnitY();
-    const double yaw = p.yaw_sd_deg * kDeg * noise->next();
-    const double tilt = p.tilt_sd_deg * kDeg * noise->next();
-    r = Eigen::AngleAxisd(yaw, f.normal).toRotationMatrix() * r * Eigen::AngleAxisd(tilt, Vec3::UnitX()).toRotationMatrix();
-  }
+  const GrainAttitude a = attitude_of(config, grain);
+  const PoseDraw d = draw_scatter(config.perturbation, noise);
+  const Mat3 r = attitude_rotation(config.rig, a, d, false);
   const double h = height_above(*config.grain, r, f.normal);
-  return {f.lower_end + along + h * f.normal, r};
+  Vec3 position = f.lower_end - (config.rig.a - d.along) * f.downhill + h * f.normal;
+  if (grain == 1) return {kMirror * position + (a.lateral_offset + d.across) * Vec3::UnitY(), second_grain_rotation(config, r)};
+  return {position + (a.lateral_offset + d.across) * Vec3::UnitY(), r};
 }
 
 void add_grains(integrate::World& world, const Pose& p1, const Pose& p2,
@@ -172,9 +206,13 @@ void add_grains(integrate::World& world, const Pose& p1, const Pose& p2,
   world.add_body(0, kGrainMaterial, p2.position, v2, Quat(p2.rotation), w2, 2);
 }
 
-Mat3 mirrored_rotation(const CollisionTestConfig& config, const Mat3& r) {
+Mat3 second_grain_rotation(const CollisionTestConfig& config, const Mat3& r) {
+  if (!config.pose.mirror) return kHalfTurn * r;
   const auto s = template_reflection(*config.grain);
-  if (!s) throw InputError("--template", 0, "", "the grain template has no mirror symmetry, so the two grains cannot be mirror images");
+  if (!s)
+    throw InputError("--template", 0, "",
+                     "the grain template has no mirror symmetry, so the two grains cannot be mirror images "
+                     "(pose them independently)");
   return kMirror * r * *s;
 }
 
@@ -196,6 +234,17 @@ double front_view_angle(const Quat& q) {
 }
 
 }  // namespace
+
+GrainAttitude CollisionPose::second() const {
+  GrainAttitude a = grain1;
+  if (mirror) return a;
+  if (grain2.yaw_deg) a.yaw_deg = *grain2.yaw_deg;
+  if (grain2.roll_deg) a.roll_deg = *grain2.roll_deg;
+  if (grain2.pitch_deg) a.pitch_deg = *grain2.pitch_deg;
+  if (grain2.lateral_offset) a.lateral_offset = *grain2.lateral_offset;
+  if (grain2.narrow_end_first) a.narrow_end_first = *grain2.narrow_end_first;
+  return a;
+}
 
 analysis::Sample collision_sample(const integrate::World& world, std::vector<ContactExtras>* extras) {
   analysis::Sample s;
@@ -296,33 +345,29 @@ namespace {
 std::unique_ptr<integrate::World> start_world(const CollisionTestConfig& config) {
   if (config.mode == CollisionMode::rig && !config.rig_solved)
     throw std::logic_error("run_approach: rig geometry not solved (call solve_rig)");
+  if (config.pose.mirror && config.pose.grain2.any())
+    throw InputError("--pose", 0, "", "grain 2's own attitude (yaw2, roll2, pitch2, lead2, offset2) needs --pose independent");
   auto world = make_world(config);
   NormalDeviates noise1(config.seed * 2 + 1), noise2(config.seed * 2 + 2);
   if (config.mode == CollisionMode::rig) {
     add_platform(*world, config);
-    const Pose p1 = rig_start_pose(config, config.perturb ? &noise1 : nullptr);
-    Pose p2 = rig_start_pose(config, config.perturb ? &noise2 : nullptr);
-    p2 = {kMirror * p2.position, mirrored_rotation(config, p2.rotation)};
+    const Pose p1 = rig_start_pose(config, 0, config.perturb ? &noise1 : nullptr);
+    const Pose p2 = rig_start_pose(config, 1, config.perturb ? &noise2 : nullptr);
     add_grains(*world, p1, p2, Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero());
   } else {
     const double th = config.impact_angle_deg * kDeg;
     RigGeometry pose_rig = config.rig;
     if (!config.rig_solved) pose_rig.beta_deg = config.impact_angle_deg;
-    const PlateFrame f = left_plate(pose_rig);
-    Mat3 r1 = resting_pose(f, config.narrow_end_first), r2 = resting_pose(f, config.narrow_end_first);
-    if (config.perturb) {
-      const Perturbation& p = config.perturbation;
-      for (auto* pr : {&r1, &r2}) {
-        NormalDeviates& n = pr == &r1 ? noise1 : noise2;
-        *pr = Eigen::AngleAxisd(p.yaw_sd_deg * kDeg * n.next(), f.normal).toRotationMatrix() * *pr *
-              Eigen::AngleAxisd(p.tilt_sd_deg * kDeg * n.next(), Vec3::UnitX()).toRotationMatrix();
-      }
-    }
+    const PoseDraw d1 = draw_scatter(config.perturbation, config.perturb ? &noise1 : nullptr);
+    const PoseDraw d2 = draw_scatter(config.perturbation, config.perturb ? &noise2 : nullptr);
+    const Mat3 r1 = attitude_rotation(pose_rig, attitude_of(config, 0), d1, true);
+    const Mat3 r2 = second_grain_rotation(config, attitude_rotation(pose_rig, attitude_of(config, 1), d2, true));
     const double reach1 = extent_along(*config.grain, r1, Vec3::UnitX());
-    const double reach2 = extent_along(*config.grain, r2, Vec3::UnitX());
+    const double reach2 = extent_along(*config.grain, r2, Vec3(-Vec3::UnitX()));
     const double half_gap = 0.5 * config.direct_gap;
-    const Pose p1{Vec3(-(reach1 + half_gap), 0, 0), r1};
-    const Pose p2{Vec3(reach2 + half_gap, 0, 0), mirrored_rotation(config, r2)};
+    const double y1 = attitude_of(config, 0).lateral_offset + d1.across, y2 = attitude_of(config, 1).lateral_offset + d2.across;
+    const Pose p1{Vec3(-(reach1 + half_gap), y1, 0), r1};
+    const Pose p2{Vec3(reach2 + half_gap, y2, 0), r2};
     const double v = config.impact_velocity;
     add_grains(*world, p1, p2, v * Vec3(std::cos(th), 0, -std::sin(th)), Vec3::Zero(),
                v * Vec3(-std::cos(th), 0, -std::sin(th)), Vec3::Zero());
@@ -393,6 +438,8 @@ CollisionTestResult finish_collision(integrate::World& world, const CollisionTes
   next_sample += interval;
   double last_contact = world.time();
   bool touched = false;
+  // The record runs to the camera window's start; at least 0.1 ms past separation so the analyser sees it end.
+  const double settle_after = std::max(1e-4, config.camera_centre - 0.5 * config.post_window);
   const double give_up = world.time() + 0.05;
   for (bool stepped = contact_step_done;; stepped = false) {
     if (!stepped) world.step();
@@ -403,7 +450,7 @@ CollisionTestResult finish_collision(integrate::World& world, const CollisionTes
       rec.samples.push_back(collision_sample(world, &result.contact_extras.back()));
       next_sample = (std::floor(world.time() / interval + 1e-9) + 1.0) * interval;
     }
-    if (touched && !touching && world.time() - last_contact >= config.settle_after) break;
+    if (touched && !touching && world.time() - last_contact >= settle_after) break;
     if (world.time() > give_up) throw std::runtime_error("the collision did not end within 50 ms");
   }
   // Camera: positions and front-view angles at the window's ends (Eq. 37-40).
@@ -534,7 +581,7 @@ namespace {
 ImpactMeasurement mirrored_impact(const CollisionTestConfig& config) {
   auto world = make_world(config);
   add_platform(*world, config);
-  const Pose p1 = rig_start_pose(config, nullptr);
+  const Pose p1 = rig_start_pose(config, 0, nullptr);
   world->add_body(0, kGrainMaterial, p1.position, Vec3::Zero(), Quat(p1.rotation), Vec3::Zero(), 1);
   world->initialize();
   const geometry::ClumpTemplate& shape = *config.grain;
@@ -582,7 +629,7 @@ RigGeometry solve_rig(const CollisionTestConfig& config) {
     RigGeometry g = rig;
     g.beta_deg = beta_deg;
     const PlateFrame f = left_plate(g);
-    const Mat3 r = resting_pose(f, config.narrow_end_first);
+    const Mat3 r = attitude_rotation(g, config.pose.grain1, PoseDraw{}, false);
     const double h = height_above(*config.grain, r, f.normal);
     const double front = extent_along(*config.grain, r, Vec3::UnitX());
     const double flight_x = -(f.lower_end.x() + h * f.normal.x()) - front;

@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -44,18 +45,47 @@ struct RigGeometry {
   double plate_width = 0.06;
 };
 
-/// Seeded perturbation of each grain's start pose, drawn independently per grain (docs/collision-test.md).
+/// Seeded scatter of each grain's start pose, drawn independently per grain (docs/collision-test.md).
 struct Perturbation {
   double position_sd = 0.5e-3;  // m, along the plate and across it
-  double yaw_sd_deg = 3.0;      // rotation about the plate normal
-  double tilt_sd_deg = 1.0;     // rotation about the grain's long axis
+  double yaw_sd_deg = 1.0;      // rotation about the plate normal
+  double tilt_sd_deg = 0.5;     // rotation about the grain's long axis
+  double pitch_sd_deg = 0.0;    // direct mode: rotation of the long axis in the front view (about Y)
+};
+
+/// Mean attitude of one grain at its start (rig: lying on its plate; direct: just before contact), expressed in
+/// its own plate's frame so that equal numbers on both grains give mirror images (docs/collision-test.md, "Pose").
+struct GrainAttitude {
+  double yaw_deg = 0;         // about the plate normal: 0 = long axis along the slope, 90 = across it
+  double roll_deg = 0;        // about the grain's long axis, from lying on its broad face
+  /// Direct mode only: angle of the long axis below the horizontal in the front view (deg); NaN = the plate angle.
+  double pitch_deg = 17.0;
+  bool narrow_end_first = true;  // which end leads down the plate (and so meets the other grain)
+  double lateral_offset = 0;  // m, across the plate (along Y)
+};
+
+/// How the two grains are posed. Mirrored: grain 2 is grain 1's mirror image in X = 0 (attitude and scatter
+/// mirrored; a mirrored collision is frictionless, METHOD.md section 8). Independent: grain 2 takes its own
+/// attitude, applied with the same sense of rotation in space as grain 1's, so equal yaws are a half turn of
+/// each other about the vertical, not mirror images.
+struct CollisionPose {
+  GrainAttitude grain1;
+  /// Grain 2's own values when posed independently; what is not given is grain 1's.
+  struct Overrides {
+    std::optional<double> yaw_deg, roll_deg, pitch_deg, lateral_offset;
+    std::optional<bool> narrow_end_first;
+    bool any() const { return yaw_deg || roll_deg || pitch_deg || lateral_offset || narrow_end_first; }
+  } grain2;
+  bool mirror = false;
+  /// Grain 2's attitude: grain 1's, with the overrides applied unless mirrored.
+  GrainAttitude second() const;
 };
 
 struct CollisionTestConfig {
   CollisionMaterials materials;
   std::shared_ptr<const geometry::ClumpTemplate> grain;
   double input_cor = 0.5;
-  CollisionMode mode = CollisionMode::rig;
+  CollisionMode mode = CollisionMode::direct;
   double impact_angle_deg = 60;
   double impact_velocity = 0.9;
   RigGeometry rig;              // a and beta found by solve_rig() unless given
@@ -63,11 +93,12 @@ struct CollisionTestConfig {
   bool perturb = false;
   Perturbation perturbation;
   std::uint64_t seed = 1;
-  /// Which end of the kernel leads down the plate (and so meets the other grain): the narrow tip or the broad crown.
-  bool narrow_end_first = true;
+  CollisionPose pose;
   double direct_gap = 0.2e-3;   // direct mode: surface gap along X at the start (m)
   double post_window = 2e-3;    // camera window after separation for Eq. 37-40 (s)
-  double settle_after = 5e-4;   // keep simulating this long after separation before the camera window (s)
+  /// Centre of the camera window after the grains separate (s): the window is [centre - post_window/2,
+  /// centre + post_window/2]. What the paper does not state; the measured calibration identifies it (docs/calibration.md).
+  double camera_centre = 1.5e-3;
   bool fast_forward = true;     // free flight in large exact steps (integrate::WorldConfig::fast_forward)
 };
 
