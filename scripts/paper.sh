@@ -7,17 +7,17 @@ build=${1:-build}
 cordem="$build/bin/cordem"
 out=results/paper
 mkdir -p "$out"
-"$cordem" calibrate --out "$out" --jobs "$(nproc)"
+# The calibration against the measured post-collision velocities (the paper's Tables 5-8, built in): per condition the
+# input COR and the long-axis pitch at impact (docs/calibration.md, --method measured).
+"$cordem" calibrate --method measured --out "$out" --jobs "$(nproc)"
 
-# Example collision (Figs. 5-10): the calibrated COR of 60 deg / 0.9 m/s when the campaign found one,
-# otherwise the kinematic COR of that condition.
-cor=$(awk -F, 'NR==1{for(i=1;i<=NF;i++) h[$i]=i; next}
-  $h["impact_angle_deg"]==60 && $h["impact_velocity_m_s"]==0.9 {print $h["calibrated_cor"]}' "$out/calibration.csv")
-cor_flag=""
-[ -n "$cor" ] && cor_flag="--cor $cor"
+# Example collision (Figs. 5-10): 60 deg / 0.9 m/s at its calibrated input COR, pitch and camera window.
+read -r cor pitch camera < <(awk -F, 'NR==1{for(i=1;i<=NF;i++) h[$i]=i; next}
+  $h["impact_angle_deg"]==60 && $h["impact_velocity_m_s"]==0.9 {print $h["calibrated_cor"], $h["pitch_deg"], $h["camera_centre_ms"]}' \
+  "$out/calibration.csv")
 mkdir -p "$out/collisions"
-# shellcheck disable=SC2086
-"$cordem" collide --angle 60 --velocity 0.9 $cor_flag --out "$out/collisions/60deg_0.9ms" | tee "$out/collisions/example.txt"
+"$cordem" collide --angle 60 --velocity 0.9 --cor "$cor" --pitch "$pitch" --camera-centre "$camera" \
+  --out "$out/collisions/60deg_0.9ms" | tee "$out/collisions/example.txt"
 python=python3
 /usr/bin/python3 -c 'import matplotlib' 2>/dev/null && python=/usr/bin/python3
 "$cordem" report "$out" --python "$python"

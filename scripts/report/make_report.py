@@ -466,12 +466,21 @@ def calibration_figures(rep, campaign):
                 ax = fig.add_subplot(1, 2, i + 1)
                 series = sorted(series, key=lambda r: number(r[key]))
                 x = [number(r[key]) for r in series]
-                e = [number(r["calibrated_cor"]) for r in series]
-                lo = [number(r.get("ci_low")) for r in series]
-                hi = [number(r.get("ci_high")) for r in series]
-                err = [[v - l if math.isfinite(l) else 0.0 for v, l in zip(e, lo)],
-                       [h - v if math.isfinite(h) else 0.0 for v, h in zip(e, hi)]]
-                ax.errorbar(x, e, yerr=err, fmt="o-", color="tab:blue", capsize=3, label="calibrated energetic COR")
+                # The measured method reports the energetic COR of the calibrated collision beside the input COR.
+                energetic = [number(r.get("energetic_cor")) for r in series]
+                if all(math.isfinite(v) for v in energetic):
+                    sd = [number(r.get("energetic_cor_sd")) for r in series]
+                    ax.errorbar(x, energetic, yerr=[v if math.isfinite(v) else 0.0 for v in sd], fmt="o-",
+                                color="tab:blue", capsize=3, label="energetic COR of the calibrated collision")
+                    e = [number(r["calibrated_cor"]) for r in series]
+                    ax.plot(x, e, "^:", color="tab:green", label="calibrated input COR")
+                else:
+                    e = [number(r["calibrated_cor"]) for r in series]
+                    lo = [number(r.get("ci_low")) for r in series]
+                    hi = [number(r.get("ci_high")) for r in series]
+                    err = [[v - l if math.isfinite(l) else 0.0 for v, l in zip(e, lo)],
+                           [h - v if math.isfinite(h) else 0.0 for v, h in zip(e, hi)]]
+                    ax.errorbar(x, e, yerr=err, fmt="o-", color="tab:blue", capsize=3, label="calibrated energetic COR")
                 ek = [number(r["kinematic_cor_mean"]) for r in series]
                 eks = [number(r.get("kinematic_cor_stdev")) for r in series]
                 ax.errorbar(x, ek, yerr=[s if math.isfinite(s) else 0.0 for s in eks], fmt="s--", mfc="none",
@@ -486,6 +495,47 @@ def calibration_figures(rep, campaign):
 
 
 # ---------------------------------------------------------------- simulation against experiment (Figs. 13-14)
+
+
+def measured_figures(rep, campaign):
+    """Figs. 13-14 of the measured calibration: every condition's simulated against measured magnitudes."""
+    path = campaign.get("measured_comparison")
+    if not path:
+        return
+    rows = read_csv(path)
+    judged = [r for r in rows if r["inside_2sd"] in ("0", "1")]
+    rel = [number(r["relative_error"]) for r in rows if r["quantity"] != "vy"]
+    rep.section("Measured calibration against the experiment")
+    rep.text(f"Inside the experiment's mean +- 2 sd: {sum(r['inside_2sd'] == '1' for r in judged)} of {len(judged)} "
+             f"values; mean relative error on VX, VZ and wY: {fmt(100 * sum(rel) / len(rel) if rel else math.nan, 3)} %.")
+    names = {q: (label, unit) for q, label, unit in QUANTITIES}
+    for grain in ("1", "2"):
+        sel = [r for r in rows if r["grain"] == grain]
+
+        def draw(fig, sel=sel):
+            for i, (q, label, unit) in enumerate(QUANTITIES):
+                ax = fig.add_subplot(2, 2, i + 1)
+                qs = [r for r in sel if r["quantity"] == q]
+                x = list(range(len(qs)))
+                for side, colour, offset, lab in (("simulated", "tab:blue", -0.15, "simulation"),
+                                                  ("measured", "tab:orange", 0.15, "experiment")):
+                    y = [number(r[f"{side}_mean"]) for r in qs]
+                    e = [number(r[f"{side}_sd"]) for r in qs]
+                    ax.errorbar([v + offset for v in x], y, yerr=[v if math.isfinite(v) else 0.0 for v in e],
+                                fmt="o" if side == "simulated" else "s", color=colour, capsize=2, label=lab)
+                ax.set_xticks(x, [condition_label(number(r["impact_angle_deg"]), number(r["impact_velocity_m_s"]))
+                                  for r in qs], rotation=60, fontsize=6)
+                ax.set_ylabel(f"|{label}| ({unit})", fontsize=8)
+            ax.legend(fontsize=7)
+
+        rep.figure(f"fig{12 + int(grain)}_measured_grain{grain}",
+                   f"Fig. {12 + int(grain)}: grain {grain}, simulated (calibrated inputs) against measured",
+                   "Magnitudes, mean +- sd over 5 repeats on each side (the paper prints magnitudes).", draw)
+    rep.table(["condition", "grain", "quantity", "simulated", "measured mean +- sd", "inside 2 sd", "rel. error"],
+              [[condition_label(number(r["impact_angle_deg"]), number(r["impact_velocity_m_s"])), r["grain"],
+                f"{names[r['quantity']][0]} ({names[r['quantity']][1]})", fmt(number(r["simulated_mean"])),
+                f"{fmt(number(r['measured_mean']))} +- {fmt(number(r['measured_sd']))}",
+                {"1": "yes", "0": "no"}.get(r["inside_2sd"], "-"), fmt(number(r["relative_error"]), 3)] for r in rows])
 
 
 def verification_figures(rep, manifest):
@@ -548,6 +598,7 @@ def main():
     collisions = [Collision(c) for c in manifest.get("collisions", [])]
     collision_figures(rep, collisions, manifest.get("example"))
     calibration_figures(rep, manifest.get("campaign", {}))
+    measured_figures(rep, manifest.get("campaign", {}))
     verification_figures(rep, manifest)
     force_curves(rep, collisions)
 

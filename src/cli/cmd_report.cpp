@@ -54,6 +54,8 @@ const std::vector<CampaignFile> kCampaignFiles = {
      {"impact_angle_deg", "impact_velocity_m_s", "input", "input_cor", "calculated_mean", "calculated_sd",
       "difference"}},
     {"summary", "summary.json", {}},
+    {"measured_comparison", "measured_comparison.csv",
+     {"impact_angle_deg", "impact_velocity_m_s", "grain", "quantity", "simulated_mean", "measured_mean", "measured_sd"}},
 };
 
 std::string shell_quote(const std::string& s) {
