@@ -3,6 +3,7 @@
 // `cordem sweep SPEC.toml`: the collision test or a scene over a grid or list of parameter points,
 // with repeats, in one process or under mpirun; one results table (docs/sweep.md).
 #include "calibrate/forward_model.hpp"
+#include "calibrate/campaign.hpp"
 #include "calibrate/inputs.hpp"
 #include "calibrate/journal.hpp"
 #include "calibrate/mpi_farm.hpp"
@@ -379,7 +380,8 @@ calibrate::TaskEvaluator sweep_evaluator(std::shared_ptr<const SweepSpec> spec, 
       c.impact_velocity_m_s = std::stod(*collide_value(s, point, "velocity"));
       const double cor = std::stod(*collide_value(s, point, "cor"));
       c.kinematic_cor_mean = cor;  // not used by the model
-      return prefixed(calibrate::format_evaluation(model(c, cor, repeat, seed_of(s, repeat))));
+      // The campaign's repeat seeds (as `cordem collide --seed S` uses them), so a sweep row reruns with collide.
+      return prefixed(calibrate::format_evaluation(model(c, cor, repeat, calibrate::repeat_seed(s.seed, c, repeat))));
     }
     const fs::path run_dir = out_dir / "runs" / fmt::format("point{}_repeat{}", point, repeat);
     run_simulate(s.scene, scene_overrides(s, point, repeat), run_dir);
