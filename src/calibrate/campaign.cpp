@@ -168,7 +168,8 @@ std::pair<double, double> golden_minimum(F f, double low, double high, int itera
 constexpr double kReferenceCameraCentreMs = 1.5;
 
 std::string pose_variant(double pitch_deg, double camera_centre_ms) {
-  return fmt::format("pitch={},pitch2={},camera-centre={}", io::format_double(pitch_deg), io::format_double(pitch_deg),
+  // ";" between options: the variant is a CSV cell of trace.csv.
+  return fmt::format("pitch={};pitch2={};camera-centre={}", io::format_double(pitch_deg), io::format_double(pitch_deg),
                      io::format_double(camera_centre_ms));
 }
 

@@ -20,7 +20,7 @@ struct Condition {
   double kinematic_cor_mean = 0.0;   ///< measured kinematic COR e_K (mean of the experiment's repeats)
   double kinematic_cor_stdev = 0.0;
   long line = 0;                     ///< line in the conditions file, for messages; not an input
-  /// Extra model options of one simulation request ("name=value,..."; the measured calibration's pose and camera),
+  /// Extra model options of one simulation request ("name=value;..."; the measured calibration's pose and camera),
   /// applied on top of the model's own; "" for none. Part of the simulation's key when given.
   std::string model_variant;
 };

@@ -26,10 +26,10 @@ class DemModel {
   DemModel(scene::CollisionTestConfig base, bool reuse_approach)
       : base_(std::move(base)), reuse_approach_(reuse_approach) {}
 
-  /// Applies "name=value,..." collision-test options (scene::collision_options()).
+  /// Applies "name=value;..." collision-test options (scene::collision_options()).
   static void apply_options(scene::CollisionTestConfig& config, const std::string& options, const std::string& source) {
     std::stringstream items(options);
-    for (std::string item; std::getline(items, item, ',');) {
+    for (std::string item; std::getline(items, item, ';');) {
       if (item.empty()) continue;
       const auto eq = item.find('=');
       if (eq == std::string::npos) throw InputError(source, 0, item, "expected name=value");
