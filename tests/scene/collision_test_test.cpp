@@ -31,6 +31,7 @@ scene::CollisionTestConfig paper_config(double angle, double velocity) {
 // The rig at 60 deg, 0.9 m/s with a and beta given (no rig search).
 scene::CollisionTestConfig fixed_rig_config() {
   auto c = paper_config(60, 0.9);
+  c.mode = scene::CollisionMode::rig;  // direct is the default
   c.rig.a = 0.03;
   c.rig.beta_deg = 50;
   c.rig_solved = true;
@@ -181,7 +182,7 @@ TEST(CollideCommand, BadInputIsRefusedWithExitStatus2) {
       {"--angle 60 --velocity -1", "--velocity"},
       {"--angle 60 --velocity 0.9 --template /nonexistent/t.csv", "/nonexistent/t.csv"},
       {"--angle 70 --velocity 0.9", "--cor"},  // not in the built-in table, so --cor is required
-      {"--angle 60 --velocity 0.9 --b 20", "cannot be reached"},
+      {"--angle 60 --velocity 0.9 --mode rig --b 20", "cannot be reached"},
   };
   for (const auto& [args, expected] : cases) {
     const auto r = testing::run_cordem(std::string("collide ") + args);
