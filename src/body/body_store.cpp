@@ -60,4 +60,11 @@ Mat3 BodyStore::space_inertia(std::size_t i) const {
   return r * principal_inertia[i].asDiagonal() * r.transpose();
 }
 
+double BodyStore::inverse_mass_at(std::size_t i, const Vec3& point, const Vec3& direction) const {
+  if (fixed[i]) return 0.0;
+  // In the principal frame I^-1 is diagonal: (r x n)^T I^-1 (r x n) = sum_k u_k^2 / I_k with u = R^T (r x n).
+  const Vec3 u = orientation[i].conjugate() * (point - position[i]).cross(direction);
+  return 1.0 / mass[i] + u.cwiseProduct(u).cwiseQuotient(principal_inertia[i]).sum();
+}
+
 }  // namespace cordem::body

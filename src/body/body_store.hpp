@@ -50,6 +50,9 @@ struct BodyStore {
   Vec3 angular_momentum(std::size_t i) const;
   /// Space-frame inertia tensor R diag(I) R^T.
   Mat3 space_inertia(std::size_t i) const;
+  /// Inverse of the body's effective mass at a point for an impulse along a unit direction n:
+  /// 1/m + (r x n)^T I^-1 (r x n), r = point - centre of mass; 0 for a fixed body (infinitely heavy).
+  double inverse_mass_at(std::size_t i, const Vec3& point, const Vec3& direction) const;
 };
 
 }  // namespace cordem::body

@@ -4,6 +4,7 @@
 #include "analysis/collision_json.hpp"
 #include "calibrate/inputs.hpp"
 #include "cli/command_registry.hpp"
+#include "contact/options.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "io/template_csv.hpp"
@@ -34,6 +35,7 @@ struct CollideOptions {
   bool perturb_set = false;
   double post_window = 2e-3;
   bool no_fast_forward = false;
+  std::string damping = contact::to_string(contact::DampingMass::edem);
 };
 
 // Scalars over repeats as {"mean", "sd"} (sample sd); a single run stays a plain value.
@@ -76,6 +78,9 @@ void run_collide(const CollideOptions& o) {
   const double cor = o.cor ? *o.cor : table_cor(o.angle_deg, o.velocity);
   if (!(cor > 0 && cor <= 1)) throw InputError("--cor", 0, "", fmt::format("{} is outside (0, 1]", cor));
   if (o.mode != "rig" && o.mode != "direct") throw InputError("--mode", 0, "", "must be rig or direct");
+  const auto damping = contact::parse_damping_mass(o.damping);
+  if (!damping)
+    throw InputError("--damping", 0, "", fmt::format("unknown rule '{}' (known: {})", o.damping, contact::kDampingMassNames));
 
   scene::CollisionTestConfig config;
   const auto params = calibrate::read_parameters_file(o.params);
@@ -94,6 +99,7 @@ void run_collide(const CollideOptions& o) {
   config.rig.d = o.d_mm * 1e-3;
   config.post_window = o.post_window;
   config.fast_forward = !o.no_fast_forward;
+  config.damping = *damping;
   for (const auto& [v, name] : {std::pair{o.b_mm, "--b"}, {o.c_mm, "--c"}, {o.d_mm, "--d"}})
     if (!(v > 0)) throw InputError(name, 0, "", "must be a positive length (mm)");
   const auto start = std::chrono::steady_clock::now();
@@ -128,7 +134,7 @@ void run_collide(const CollideOptions& o) {
   using R = scene::CollisionTestResult;
   nlohmann::json j;
   j["input"] = {{"angle_deg", o.angle_deg}, {"velocity_m_s", o.velocity}, {"cor", cor}, {"mode", o.mode},
-                {"repeats", o.repeats}, {"seed", o.seed}};
+                {"repeats", o.repeats}, {"seed", o.seed}, {"damping", o.damping}};
   j["rig"] = {{"a_mm", config.rig.a * 1e3}, {"b_mm", config.rig.b * 1e3}, {"c_mm", config.rig.c * 1e3},
               {"d_mm", config.rig.d * 1e3}, {"beta_deg", config.rig.beta_deg}};
   j["impact"] = {{"velocity_m_s", scal([](const R& r) { return r.impact.velocity; })},
@@ -143,7 +149,10 @@ void run_collide(const CollideOptions& o) {
                   {"compression_s", scal([](const R& r) { return r.collision.contact.compression_duration; })},
                   {"peak_normal_force_N", scal([](const R& r) { return r.collision.contact.peak_normal_force; })},
                   {"peak_tangential_force_N", scal([](const R& r) { return r.collision.contact.peak_tangential_force; })},
-                  {"stages", scal([](const R& r) { return static_cast<double>(r.collision.stages.size()); })}};
+                  {"stages", scal([](const R& r) { return static_cast<double>(r.collision.stages.size()); })},
+                  {"pairs_max", scal([](const R& r) { return static_cast<double>(r.max_pairs); })},
+                  {"pairs_mean", scal([](const R& r) { return r.mean_pairs; })},
+                  {"damping_scale_k", scal([](const R& r) { return r.damping_scale_k; })}};
   j["post"] = {{"grain1", {{"v", vec([](const R& r) { return r.post_v1; })}, {"w", vec([](const R& r) { return r.post_w1; })}}},
                {"grain2", {{"v", vec([](const R& r) { return r.post_v2; })}, {"w", vec([](const R& r) { return r.post_w2; })}}}};
   double simulated = 0;
@@ -160,10 +169,14 @@ void run_collide(const CollideOptions& o) {
     std::printf("%s\n", j.dump(2).c_str());
     return;
   }
-  const auto show = [](const nlohmann::json& v) {
-    return v.is_object() ? fmt::format("{:.4f} +- {:.4f}", v["mean"].get<double>(), v["sd"].get<double>())
-                         : fmt::format("{:.4f}", v.get<double>());
+  // A NaN (k with input COR 1, where nothing is damped) is null in JSON.
+  const auto show_as = [](const nlohmann::json& v, const char* spec) {
+    const auto number = [&](const nlohmann::json& x) {
+      return x.is_null() ? std::string("nan") : fmt::format(fmt::runtime(spec), x.get<double>());
+    };
+    return v.is_object() ? fmt::format("{} +- {}", number(v["mean"]), number(v["sd"])) : number(v);
   };
+  const auto show = [&](const nlohmann::json& v) { return show_as(v, "{:.4f}"); };
   std::printf("%s", fmt::format("collision test: {} deg, {} m/s, input COR {:.4f}, mode {}, {} run(s)\n", o.angle_deg,
                                 o.velocity, cor, o.mode, o.repeats).c_str());
   if (config.mode == scene::CollisionMode::rig)
@@ -176,6 +189,9 @@ void run_collide(const CollideOptions& o) {
   std::printf("%s", fmt::format("  contact {} s, compression {} s, peak normal force {} N\n",
                                 show(j["contact"]["duration_s"]), show(j["contact"]["compression_s"]),
                                 show(j["contact"]["peak_normal_force_N"])).c_str());
+  std::printf("%s", fmt::format("  element pairs: at most {}, impulse-weighted mean {}; damping scale k {} (rule {})\n",
+                                show_as(j["contact"]["pairs_max"], "{:.4g}"), show_as(j["contact"]["pairs_mean"], "{:.4g}"),
+                                show(j["contact"]["damping_scale_k"]), o.damping).c_str());
   std::printf("%s", fmt::format("  {} steps, {:.3g} s simulated, {:.3g} s wall\n", steps, simulated, wall).c_str());
 }
 
@@ -199,6 +215,10 @@ const RegisterCommand reg{[](CLI::App& app) {
   cmd->add_option("--d", o->d_mm, "Rig: plate thickness (mm)");
   cmd->add_option("--beta", o->beta_deg, "Rig: plate angle (deg); with --a skips the rig search");
   cmd->add_option("--post-window", o->post_window, "Camera window after separation for Eq. 37-40 (s)");
+  cmd->add_option("--damping", o->damping,
+                  "Mass in the contact dashpots: edem (clump masses, default), contact-point, contact-point-shared, "
+                  "element, sphere-share (docs/collision-test.md, \"Damping of clump contacts\")")
+      ->capture_default_str();
   cmd->callback([o] { run_collide(*o); });
 }};
 

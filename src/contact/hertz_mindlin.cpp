@@ -13,6 +13,10 @@ const double kDampingPrefactor = 2.0 * std::sqrt(5.0 / 6.0);
 Vec3 remove_normal(const Vec3& a, const Vec3& n) { return a - a.dot(n) * n; }
 }  // namespace
 
+double hertz_normal_stiffness(const body::PairParams& pair, double effective_radius, double overlap) {
+  return 2.0 * pair.effective_youngs * std::sqrt(effective_radius * overlap);
+}
+
 HertzMindlinResult hertz_mindlin(const body::PairParams& pair, const HertzMindlinInput& in, Vec3& tangential_overlap,
                                  double dt, const ContactOptions& options) {
   HertzMindlinResult out;
@@ -45,6 +49,8 @@ HertzMindlinResult hertz_mindlin(const body::PairParams& pair, const HertzMindli
   const double c_n = damping * std::sqrt(normal_stiffness * in.effective_mass);
   const double c_t = options.tangential_damping ? damping * std::sqrt(tangential_stiffness * in.effective_mass) : 0.0;
 
+  out.normal_stiffness = normal_stiffness;
+  out.normal_damping_coefficient = c_n;
   out.normal_elastic = (2.0 / 3.0) * normal_stiffness * in.overlap;  // (4/3) E* sqrt(R*) delta^1.5
   out.normal_damping = -c_n * v_n;
   if (options.clip_attractive && out.normal_total() < 0.0) out.normal_damping = -out.normal_elastic;

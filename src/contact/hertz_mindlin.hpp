@@ -14,16 +14,21 @@ struct HertzMindlinInput {
   double overlap;       // delta_n > 0
   Vec3 relative_velocity;  // v_i - v_j at the contact point
   double effective_radius; // R*
-  double effective_mass;   // m*
+  double effective_mass;   // m* of the dashpots (contact::DampingMass)
 };
 
 struct HertzMindlinResult {
   double normal_elastic = 0;  // F_n^el (>= 0), along normal
   double normal_damping = 0;  // -c_n v_n, along normal (sign as is)
   Vec3 tangential = Vec3::Zero();  // F_t on element i
+  double normal_stiffness = 0;    // S_n = 2 E* sqrt(R* delta_n)
+  double normal_damping_coefficient = 0;  // c_n = 2 sqrt(5/6) |beta| sqrt(S_n m*)
   bool sliding = false;
   double normal_total() const { return normal_elastic + normal_damping; }
 };
+
+/// S_n = 2 E* sqrt(R* delta_n), the tangent stiffness of the Hertz law (spec §2.3).
+double hertz_normal_stiffness(const body::PairParams& pair, double effective_radius, double overlap);
 
 /// One evaluation of the contact law for one step; updates the tangential overlap history in place.
 HertzMindlinResult hertz_mindlin(const body::PairParams& pair, const HertzMindlinInput& in, Vec3& tangential_overlap,

@@ -47,4 +47,21 @@ std::optional<ClumpIntegrator> parse_clump_integrator(std::string_view s) {
   return std::nullopt;
 }
 
+std::optional<DampingMass> parse_damping_mass(std::string_view s) {
+  for (DampingMass m : {DampingMass::edem, DampingMass::contact_point, DampingMass::contact_point_shared,
+                        DampingMass::element, DampingMass::sphere_share})
+    if (s == to_string(m)) return m;
+  return std::nullopt;
+}
+const char* to_string(DampingMass m) {
+  switch (m) {
+    case DampingMass::edem: return "edem";
+    case DampingMass::contact_point: return "contact-point";
+    case DampingMass::contact_point_shared: return "contact-point-shared";
+    case DampingMass::element: return "element";
+    case DampingMass::sphere_share: return "sphere-share";
+  }
+  return "?";
+}
+
 }  // namespace cordem::contact

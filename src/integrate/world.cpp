@@ -179,47 +179,116 @@ void World::find_contacts() {
   contacts_.swap(next_contacts_);
 }
 
+void World::contact_geometry(Contact& c) const {
+  const std::uint32_t ia = c.sphere_a;
+  const double ra = sphere_radius_[ia];
+  const Vec3& xa = sphere_center_[ia];
+  if (!c.is_wall()) {
+    // A wall contact's normal and overlap come from the wall's narrow phase (find_contacts).
+    const Vec3 d = xa - sphere_center_[c.sphere_b];
+    const double dist = d.norm();
+    c.normal = d / dist;
+    c.overlap = ra + sphere_radius_[c.sphere_b] - dist;
+  }
+  c.point = xa - (ra - 0.5 * c.overlap) * c.normal;
+}
+
+double World::damping_mass(const Contact& c) const {
+  const contact::DampingMass rule = config_.contact.damping_mass;
+  const std::uint32_t ba = sphere_body_[c.sphere_a];
+  if (rule == contact::DampingMass::contact_point || rule == contact::DampingMass::contact_point_shared) {
+    // 1/m = sum over both bodies of 1/M + (r x n)^T I^-1 (r x n); a wall or fixed body adds nothing.
+    double inverse = bodies_.inverse_mass_at(ba, c.point, c.normal);
+    if (!c.is_wall()) inverse += bodies_.inverse_mass_at(sphere_body_[c.sphere_b], c.point, c.normal);
+    return inverse > 0.0 ? 1.0 / inverse : std::numeric_limits<double>::infinity();
+  }
+  // The other rules give each side a mass and combine them as m1 m2 / (m1 + m2).
+  const auto side = [&](std::uint32_t body, std::uint32_t sphere) {
+    if (bodies_.fixed[body]) return std::numeric_limits<double>::infinity();
+    const double r = sphere_radius_[sphere];
+    switch (rule) {
+      case contact::DampingMass::element:
+        return materials_[bodies_.material[body]].density * (4.0 / 3.0) * kPi * r * r * r;
+      case contact::DampingMass::sphere_share: {
+        // Per-sphere share of the body mass (V14 alternative), by sphere volume.
+        const body::Shape& s = shapes_[bodies_.shape[body]];
+        double total = 0;
+        for (double q : s.radius) total += q * q * q;
+        return bodies_.mass[body] * r * r * r / total;
+      }
+      default: return bodies_.mass[body];
+    }
+  };
+  const double ma = side(ba, c.sphere_a);
+  if (c.is_wall()) return ma;
+  const double mb = side(sphere_body_[c.sphere_b], c.sphere_b);
+  return std::isinf(ma) ? mb : (std::isinf(mb) ? ma : ma * mb / (ma + mb));
+}
+
+void World::share_damping_mass() {
+  // The pairs of one body pair are not adjacent in contacts_ (sorted by sphere index): group them by
+  // (wall, body a, body b) and sum each group in contact order, serially, so the shares do not depend on the
+  // thread count.
+  const std::size_t n = contacts_.size();
+  share_order_.resize(n);
+  share_stiffness_.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const Contact& c = contacts_[k];
+    const std::uint32_t ba = sphere_body_[c.sphere_a];
+    const std::uint32_t bb = c.is_wall() ? 0 : sphere_body_[c.sphere_b];
+    const body::MaterialId mat_b =
+        c.is_wall() ? walls_[static_cast<std::size_t>(c.wall)].material : bodies_.material[bb];
+    const double ra = sphere_radius_[c.sphere_a];
+    const double radius_eff = c.is_wall() ? ra : ra * sphere_radius_[c.sphere_b] / (ra + sphere_radius_[c.sphere_b]);
+    share_stiffness_[k] = contact::hertz_normal_stiffness(pairs_.get(bodies_.material[ba], mat_b), radius_eff, c.overlap);
+    share_order_[k] = {c.wall, ba, bb, static_cast<std::uint32_t>(k)};
+  }
+  std::sort(share_order_.begin(), share_order_.end());
+  for (std::size_t g = 0; g < n;) {
+    const auto same_group = [&](std::size_t j) {
+      return std::get<0>(share_order_[j]) == std::get<0>(share_order_[g]) &&
+             std::get<1>(share_order_[j]) == std::get<1>(share_order_[g]) &&
+             std::get<2>(share_order_[j]) == std::get<2>(share_order_[g]);
+    };
+    std::size_t end = g;
+    double total = 0;
+    for (; end < n && same_group(end); ++end) total += share_stiffness_[std::get<3>(share_order_[end])];
+    // c_k = 2 sqrt(5/6) |beta| sqrt(S_k m S_k / S) sums to 2 sqrt(5/6) |beta| sqrt(S m): one contact's damping.
+    for (std::size_t j = g; j < end; ++j) {
+      const std::uint32_t k = std::get<3>(share_order_[j]);
+      contacts_[k].damping_mass *= share_stiffness_[k] / total;
+    }
+    g = end;
+  }
+}
+
 void World::evaluate_contacts() {
   const contact::ContactOptions& opt = config_.contact;
   const double dt = config_.time_step;
-  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(contacts_.size());
-  const auto effective_mass = [&](std::uint32_t body, std::uint32_t sphere) {
-    if (bodies_.fixed[body]) return std::numeric_limits<double>::infinity();
-    if (opt.clump_mass_in_effective_mass) return bodies_.mass[body];
-    // Per-sphere share of the body mass (V14 alternative), by sphere volume.
-    const body::Shape& s = shapes_[bodies_.shape[body]];
-    double total = 0;
-    for (double r : s.radius) total += r * r * r;
-    const double r = sphere_radius_[sphere];
-    return bodies_.mass[body] * r * r * r / total;
-  };
-  const auto evaluate = [&](std::ptrdiff_t k) {
-    Contact& c = contacts_[static_cast<std::size_t>(k)];
+  const std::size_t n = contacts_.size();
+  // Entering an OpenMP region costs more than a few dozen contacts: small scenes (the collision test) stay serial.
+  parallel_for(config_.threads, n, kParallelContacts, [&](std::size_t k) {
+    Contact& c = contacts_[k];
+    contact_geometry(c);
+    c.damping_mass = damping_mass(c);
+  });
+  if (opt.damping_mass == contact::DampingMass::contact_point_shared) share_damping_mass();
+  const auto evaluate = [&](std::size_t k) {
+    Contact& c = contacts_[k];
     const std::uint32_t ia = c.sphere_a;
     const std::uint32_t ba = sphere_body_[ia];
     const double ra = sphere_radius_[ia];
-    const Vec3& xa = sphere_center_[ia];
-    double radius_eff, mass_eff, rb = 0;
+    double radius_eff, rb = 0;
     Vec3 vb = Vec3::Zero();
     std::uint32_t bb = 0;
     body::MaterialId mat_b;
     if (c.is_wall()) {
       mat_b = walls_[static_cast<std::size_t>(c.wall)].material;
       radius_eff = ra;
-      mass_eff = effective_mass(ba, ia);
-      c.point = xa - (ra - 0.5 * c.overlap) * c.normal;
     } else {
-      const std::uint32_t ib = c.sphere_b;
-      bb = sphere_body_[ib];
-      rb = sphere_radius_[ib];
-      const Vec3 d = xa - sphere_center_[ib];
-      const double dist = d.norm();
-      c.normal = d / dist;
-      c.overlap = ra + rb - dist;
-      c.point = xa - (ra - 0.5 * c.overlap) * c.normal;
+      bb = sphere_body_[c.sphere_b];
+      rb = sphere_radius_[c.sphere_b];
       radius_eff = ra * rb / (ra + rb);
-      const double ma = effective_mass(ba, ia), mb = effective_mass(bb, ib);
-      mass_eff = std::isinf(ma) ? mb : (std::isinf(mb) ? ma : ma * mb / (ma + mb));
       mat_b = bodies_.material[bb];
       vb = bodies_.velocity[bb] + bodies_.angular_velocity[bb].cross(c.point - bodies_.position[bb]);
     }
@@ -227,10 +296,12 @@ void World::evaluate_contacts() {
     const Vec3 va = bodies_.velocity[ba] + bodies_.angular_velocity[ba].cross(arm_a);
     c.relative_velocity = va - vb;
     const body::PairParams& pp = pairs_.get(bodies_.material[ba], mat_b);
-    const contact::HertzMindlinInput in{c.normal, c.overlap, c.relative_velocity, radius_eff, mass_eff};
+    const contact::HertzMindlinInput in{c.normal, c.overlap, c.relative_velocity, radius_eff, c.damping_mass};
     const contact::HertzMindlinResult r = contact::hertz_mindlin(pp, in, c.tangential_overlap, dt, opt);
     c.normal_elastic = r.normal_elastic;
     c.normal_damping = r.normal_damping;
+    c.normal_stiffness = r.normal_stiffness;
+    c.normal_damping_coefficient = r.normal_damping_coefficient;
     c.tangential = r.tangential;
     c.sliding = r.sliding;
     const Vec3 f = c.force_on_a();
@@ -264,9 +335,7 @@ void World::evaluate_contacts() {
       }
     }
   };
-  // Entering an OpenMP region costs more than a few dozen contacts: small scenes (the collision test) stay serial.
-  parallel_for(config_.threads, static_cast<std::size_t>(n), kParallelContacts,
-               [&](std::size_t k) { evaluate(static_cast<std::ptrdiff_t>(k)); });
+  parallel_for(config_.threads, n, kParallelContacts, evaluate);
 }
 
 void World::compute_forces() {
@@ -500,6 +569,8 @@ nlohmann::json World::checkpoint() const {
                         {"history", vec_json(c.tangential_overlap)}, {"normal", vec_json(c.normal)},
                         {"overlap", c.overlap}, {"point", vec_json(c.point)},
                         {"fn_elastic", c.normal_elastic}, {"fn_damping", c.normal_damping},
+                        {"stiffness_n", c.normal_stiffness}, {"damping_coefficient_n", c.normal_damping_coefficient},
+                        {"damping_mass", c.damping_mass},
                         {"ft", vec_json(c.tangential)}, {"vrel", vec_json(c.relative_velocity)},
                         {"torque_a", vec_json(c.torque_a)}, {"torque_b", vec_json(c.torque_b)},
                         {"sliding", c.sliding}});
@@ -558,6 +629,10 @@ void World::restore(const nlohmann::json& j) {
     c.point = json_vec(s.at("point"));
     c.normal_elastic = s.at("fn_elastic").get<double>();
     c.normal_damping = s.at("fn_damping").get<double>();
+    // Written since the damping rules were named; outputs only, so older checkpoints restore without them.
+    c.normal_stiffness = s.value("stiffness_n", 0.0);
+    c.normal_damping_coefficient = s.value("damping_coefficient_n", 0.0);
+    c.damping_mass = s.value("damping_mass", 0.0);
     c.tangential = json_vec(s.at("ft"));
     c.relative_velocity = json_vec(s.at("vrel"));
     c.torque_a = json_vec(s.at("torque_a"));

@@ -16,6 +16,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <tuple>
 #include <vector>
 
 namespace cordem::integrate {
@@ -51,6 +52,9 @@ struct Contact {
   Vec3 point = Vec3::Zero();
   double normal_elastic = 0;
   double normal_damping = 0;
+  double normal_stiffness = 0;            // S_n
+  double normal_damping_coefficient = 0;  // c_n = 2 sqrt(5/6) |beta| sqrt(S_n m)
+  double damping_mass = 0;                // m of the dashpots (contact::DampingMass), share included
   Vec3 tangential = Vec3::Zero();
   Vec3 relative_velocity = Vec3::Zero();
   Vec3 torque_a = Vec3::Zero();  // total torque on body a about its centre of mass
@@ -126,6 +130,12 @@ class World {
   /// Appends the touching sphere pairs of two bodies whose bounding spheres overlap.
   void add_sphere_pairs(std::uint32_t body_i, std::uint32_t body_j);
   void evaluate_contacts();
+  /// Normal, overlap and contact point of a sphere-sphere contact; the contact point of a wall contact.
+  void contact_geometry(Contact& c) const;
+  /// The dashpot mass of one contact by config.contact.damping_mass, before any sharing.
+  double damping_mass(const Contact& c) const;
+  /// contact_point_shared: scales each contact's mass by its share S_k / sum S_j of its body pair's stiffness.
+  void share_damping_mass();
   /// Steps (<= max_steps) over which no contact can start, or 0 when fast-forwarding is not worth it.
   std::uint64_t free_flight_steps(std::uint64_t max_steps) const;
   void fast_forward(std::uint64_t steps);
@@ -152,6 +162,9 @@ class World {
 
   std::vector<Contact> contacts_;       // sorted: sphere-sphere by (a, b), then wall contacts by (a, wall, element)
   std::vector<Contact> next_contacts_;  // scratch for the merge
+  // Scratch of share_damping_mass: (wall, body a, body b, contact index), and each contact's S_n.
+  std::vector<std::tuple<std::int32_t, std::uint32_t, std::uint32_t, std::uint32_t>> share_order_;
+  std::vector<double> share_stiffness_;
   double time_ = 0;
   std::uint64_t steps_ = 0;
   std::uint64_t steps_taken_ = 0;

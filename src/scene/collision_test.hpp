@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -69,6 +70,8 @@ struct CollisionTestConfig {
   double post_window = 2e-3;    // camera window after separation for Eq. 37-40 (s)
   double settle_after = 5e-4;   // keep simulating this long after separation before the camera window (s)
   bool fast_forward = true;     // free flight in large exact steps (integrate::WorldConfig::fast_forward)
+  /// Mass in the grain-grain and grain-plate dashpots (docs/collision-test.md, "Damping of clump contacts").
+  contact::DampingMass damping = contact::DampingMass::edem;
 };
 
 /// Impact conditions measured just before the first grain-grain contact.
@@ -86,6 +89,36 @@ struct ContactExtras {
   Vec3 relative_velocity = Vec3::Zero();
 };
 
+/// How the element pairs of one grain-grain contact damp it, over one collision (docs/collision-test.md,
+/// "Damping of clump contacts"). Means are weighted by max(F_z, 0) dt of each step, F_z the reduced contact's
+/// normal force (analysis::reduce_contacts), so they are impulse-weighted.
+struct PairDamping {
+  int max_pairs = 0;  ///< most grain-grain element pairs in contact at one step
+  double mean_pairs = std::numeric_limits<double>::quiet_NaN();
+  /// k = sum_k c_n,k / (2 sqrt(5/6) |beta| sqrt(S m_eff)), S = sum_k S_n,k, m_eff the two bodies' effective mass at
+  /// the reduced contact point along its normal: the grain-level damping ratio over the input's. NaN for beta = 0.
+  double damping_scale_k = std::numeric_limits<double>::quiet_NaN();
+};
+
+/// Accumulates PairDamping over the steps of a collision between bodies 0 and 1 of a world.
+class PairDampingMeter {
+ public:
+  /// beta of the body-body pair (body::damping_ratio_from_restitution of the input COR).
+  explicit PairDampingMeter(double damping_ratio) : damping_ratio_(damping_ratio) {}
+  /// Adds the world's current contacts as one step of length dt.
+  void add_step(const integrate::World& world, double dt);
+  PairDamping result() const;
+
+ private:
+  double damping_ratio_;
+  int max_pairs_ = 0;
+  double weight_ = 0, weighted_pairs_ = 0, weighted_k_ = 0;
+};
+
+/// k of the current state of bodies 0 and 1 (PairDamping::damping_scale_k at one instant); NaN when they do not
+/// touch. normal_force, if given, receives the reduced contact's F_z.
+double damping_scale_k(const integrate::World& world, double damping_ratio, double* normal_force = nullptr);
+
 struct CollisionTestResult {
   ImpactMeasurement impact;
   std::vector<std::vector<ContactExtras>> contact_extras;  // parallel to record.samples[i].contacts
@@ -96,6 +129,10 @@ struct CollisionTestResult {
   std::uint64_t steps = 0;
   double wall_s = 0;
   RigGeometry rig;
+  // Grain-grain element pairs and their damping, step by step over the collision (PairDamping).
+  int max_pairs = 0;
+  double mean_pairs = std::numeric_limits<double>::quiet_NaN();
+  double damping_scale_k = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// State of both grains just before their first contact; independent of the grain-grain COR, so it is

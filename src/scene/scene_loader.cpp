@@ -86,10 +86,18 @@ contact::ContactOptions read_contact_options(const TomlReader& r, contact::Clump
                                "com_distance, sphere_radius");
   o.rolling_force = parse_enum(r, "rolling_force", o.rolling_force, contact::parse_rolling_force, "total, elastic");
   o.rolling_tangent_projection = r.boolean("rolling_tangent_projection", o.rolling_tangent_projection);
-  const std::string mass = r.string("effective_mass", "body");
-  if (mass == "body") o.clump_mass_in_effective_mass = true;
-  else if (mass == "sphere_share") o.clump_mass_in_effective_mass = false;
-  else r.fail_at(*r.node("effective_mass"), "effective_mass", "unknown value (allowed: body, sphere_share)");
+  // effective_mass is the key's first spelling (body = edem, sphere_share), kept so older scenes still load.
+  if (r.has("effective_mass") && r.has("damping_mass"))
+    r.fail_at(*r.node("effective_mass"), "effective_mass", "give damping_mass or effective_mass, not both");
+  if (r.has("effective_mass")) {
+    const std::string mass = r.string("effective_mass");
+    if (mass == "body") o.damping_mass = contact::DampingMass::edem;
+    else if (mass == "sphere_share") o.damping_mass = contact::DampingMass::sphere_share;
+    else r.fail_at(*r.node("effective_mass"), "effective_mass", "unknown value (allowed: body, sphere_share)");
+  } else {
+    r.node("effective_mass");
+  }
+  o.damping_mass = parse_enum(r, "damping_mass", o.damping_mass, contact::parse_damping_mass, contact::kDampingMassNames);
   integrator = parse_enum(r, "clump_integrator", integrator, contact::parse_clump_integrator, "no_squish, richardson");
   r.reject_unknown_keys();
   return o;

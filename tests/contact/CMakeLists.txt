@@ -2,3 +2,9 @@ cordem_test_binary(cordem_contact_tests
   SOURCES wall_contact_test.cpp
   DEPS cordem_contact
   LABELS unit)
+
+# The dashpot-mass rules need whole worlds and the collision test's meter.
+cordem_test_binary(cordem_damping_tests
+  SOURCES damping_mass_test.cpp
+  DEPS cordem_scene cordem_calibrate
+  LABELS physics)

@@ -25,13 +25,16 @@ struct BulkRun {
 // A slightly overlapping lattice of spheres with random velocities in a box of five planes, and dumbbell clumps
 // dropped on top: from the first step there are thousands of contacts, so the contact loop runs in parallel
 // (it does so above 256 contacts).
-BulkRun run_bulk(int threads, int steps, bool nudge_one_velocity = false) {
+BulkRun run_bulk(int threads, int steps, bool nudge_one_velocity = false,
+               contact::DampingMass damping = contact::DampingMass::edem) {
   const auto m = testing::make_material(5e7, 0.3, 1200);
   const auto wall = testing::make_material(2e9, 0.3, 7800, "steel");
   const std::vector<Vec3> dumbbell = {Vec3(-0.6 * kRadius, 0, 0), Vec3(0.6 * kRadius, 0, 0)};
+  contact::ContactOptions options;
+  options.damping_mass = damping;
   auto world = testing::make_world({m, wall}, {0.5, 0.4, 0.01},
                                    {testing::sphere_shape(kRadius), testing::clump_shape(dumbbell, {kRadius, kRadius})},
-                                   0.1 * body::rayleigh_time_step(kRadius, m), Vec3(0, 0, -9.81), {}, threads);
+                                   0.1 * body::rayleigh_time_step(kRadius, m), Vec3(0, 0, -9.81), options, threads);
   constexpr int nx = 16, ny = 16, nz = 12;
   const double spacing = 1.99 * kRadius;
   const double side = nx * spacing;
@@ -93,6 +96,16 @@ TEST(Determinism, BulkSceneStateHashIsTheSameForOneTwoAndFourThreads) {
     EXPECT_EQ(many.hash, one.hash) << threads << " threads";
     EXPECT_EQ(many.max_contacts, one.max_contacts) << threads << " threads";
   }
+}
+
+TEST(Determinism, SharedContactPointDampingIsTheSameForOneTwoAndFourThreads) {
+  // contact-point-shared sums each body pair's stiffness in a pass of its own, between the two parallel loops.
+  constexpr int kSteps = 60;
+  const auto shared = contact::DampingMass::contact_point_shared;
+  const BulkRun one = run_bulk(1, kSteps, false, shared);
+  ASSERT_GT(one.max_contacts, 4u * 256u) << "too few contacts for the parallel contact loop";
+  EXPECT_NE(one.hash, run_bulk(1, kSteps).hash) << "the rule should change the run";
+  for (const int threads : {2, 4}) EXPECT_EQ(run_bulk(threads, kSteps, false, shared).hash, one.hash) << threads << " threads";
 }
 
 TEST(Determinism, StateHashSeesALastBitChangeInOneVelocity) {

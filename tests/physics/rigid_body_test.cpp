@@ -98,7 +98,7 @@ double dumbbell_rebound(double e, bool clump_mass) {
   const double r = 0.005;
   const auto m = make_material(1e9, 0.3, 2500);
   contact::ContactOptions opt;
-  opt.clump_mass_in_effective_mass = clump_mass;
+  opt.damping_mass = clump_mass ? contact::DampingMass::edem : contact::DampingMass::sphere_share;
   auto shape = testing::clump_shape({Vec3(-1.5 * r, 0, 0), Vec3(1.5 * r, 0, 0)}, {r, r});
   auto world = testing::make_world({m, testing::rigid_material(0.3)}, {e, 0.0, 0.0}, {shape},
                                    0.002 * body::rayleigh_time_step(r, m), Vec3::Zero(), opt);

@@ -103,6 +103,8 @@ void expect_bitwise_equal(const scene::CollisionTestResult& a, const scene::Coll
   EXPECT_TRUE(same_vec(a.post_v1, b.post_v1) && same_vec(a.post_v2, b.post_v2));
   EXPECT_TRUE(same_vec(a.post_w1, b.post_w1) && same_vec(a.post_w2, b.post_w2));
   EXPECT_TRUE(same(a.impact.velocity, b.impact.velocity) && same(a.impact.angle_deg, b.impact.angle_deg));
+  EXPECT_EQ(a.max_pairs, b.max_pairs);
+  EXPECT_TRUE(same(a.mean_pairs, b.mean_pairs) && same(a.damping_scale_k, b.damping_scale_k));
   if (same_steps_taken) {
     EXPECT_EQ(a.steps, b.steps);
   }
@@ -157,7 +159,8 @@ TEST(CollideCommand, JsonHasEveryDocumentedKey) {
   for (const char* key : {"/impact/velocity_m_s", "/impact/angle_deg", "/cor/energetic", "/cor/energetic_direct_work",
                           "/cor/kinematic", "/cor/kinematic_centroid", "/cor/kinetic", "/contact/duration_s",
                           "/contact/compression_s", "/contact/peak_normal_force_N", "/post/grain1/v", "/post/grain1/w",
-                          "/post/grain2/v", "/post/grain2/w", "/run/simulated_s", "/run/steps", "/run/wall_s"})
+                          "/post/grain2/v", "/post/grain2/w", "/run/simulated_s", "/run/steps", "/run/wall_s",
+                          "/contact/pairs_max", "/contact/pairs_mean", "/contact/damping_scale_k", "/input/damping"})
     EXPECT_TRUE(j.contains(nlohmann::json::json_pointer(key))) << key;
   EXPECT_NEAR(j["impact"]["velocity_m_s"].get<double>(), 0.9, 0.018);
   EXPECT_NEAR(j["impact"]["angle_deg"].get<double>(), 60, 1.0);
@@ -182,6 +185,7 @@ TEST(CollideCommand, BadInputIsRefusedWithExitStatus2) {
       {"--angle 60 --velocity 0.9 --template /nonexistent/t.csv", "/nonexistent/t.csv"},
       {"--angle 70 --velocity 0.9", "--cor"},  // not in the built-in table, so --cor is required
       {"--angle 60 --velocity 0.9 --b 20", "cannot be reached"},
+      {"--angle 60 --velocity 0.9 --damping clump", "--damping"},
   };
   for (const auto& [args, expected] : cases) {
     const auto r = testing::run_cordem(std::string("collide ") + args);
