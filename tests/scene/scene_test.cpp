@@ -70,6 +70,21 @@ TEST(Checkpoint, ResumedRunEndsBitIdenticalToTheUninterruptedRun) {
   EXPECT_EQ(slurp(full / "checkpoint.json"), slurp(resumed / "checkpoint.json"));
 }
 
+TEST(Simulate, DampingMassRuleIsReadAndChangesAClumpCollision) {
+  // two_clumps.toml collides two clumps; the old spelling effective_mass = "body" is the default rule.
+  const std::string scene = example("two_clumps.toml");
+  const auto hash = [&](const std::string& name, const std::string& set) {
+    const auto dir = scratch_dir(name);
+    const auto r = run_cordem("simulate " + scene + " --out " + dir.string() + " --quiet" + set);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return nlohmann::json::parse(slurp(dir / "summary.json"))["state_hash"];
+  };
+  const auto base = hash("damping_default", "");
+  EXPECT_EQ(hash("damping_edem", " --set 'contact.damping_mass=\"edem\"'"), base);
+  EXPECT_EQ(hash("damping_body", " --set 'contact.effective_mass=\"body\"'"), base);
+  EXPECT_NE(hash("damping_shared", " --set 'contact.damping_mass=\"contact-point-shared\"'"), base);
+}
+
 TEST(Simulate, ThreadCountDoesNotChangeTheResult) {
   const auto one = scratch_dir("threads_1"), two = scratch_dir("threads_2");
   const std::string scene = example("spheres_in_container.toml");
@@ -140,7 +155,12 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"not_stl", std::string(kBase) + "[[walls]]\ntype = \"mesh\"\nmaterial = \"m\"\nfile = \"scene.toml\"\n", "",
                 "scene.toml"},
         BadCase{"missing_required", std::string(kBase).replace(std::string(kBase).find("duration = 1e-4\n"), 16, ""), "",
-                "simulation.duration: missing required number"}),
+                "simulation.duration: missing required number"},
+        BadCase{"damping_mass", std::string(kBase) + "[contact]\ndamping_mass = \"clump\"\n", "",
+                "contact.damping_mass: unknown value 'clump' (allowed: edem, contact-point"},
+        BadCase{"damping_mass_twice",
+                std::string(kBase) + "[contact]\ndamping_mass = \"element\"\neffective_mass = \"body\"\n", "",
+                "contact.effective_mass: give damping_mass or effective_mass, not both"}),
     [](const ::testing::TestParamInfo<BadCase>& p) { return std::string(p.param.name); });
 
 }  // namespace
