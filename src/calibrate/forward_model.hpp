@@ -35,6 +35,10 @@ struct Evaluation {
   std::array<double, 3> v2{kNaN, kNaN, kNaN};
   std::array<double, 3> w2{kNaN, kNaN, kNaN};
   std::int64_t steps = 0;               ///< time steps simulated (for cost accounting)
+  /// Most grain-grain element pairs in contact at one step (a count; NaN in journal entries older than it).
+  double pairs_max = kNaN;
+  /// Grain-level damping ratio over the input's, impulse-weighted (scene::PairDamping::damping_scale_k).
+  double damping_scale_k = kNaN;
 };
 
 /// Simulates one collision of `condition` with grain-grain input COR `input_cor`.

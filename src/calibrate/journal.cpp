@@ -44,6 +44,23 @@ void for_each_field(Evaluation& ev, F&& f) {
   for (int i = 0; i < 3; ++i) f(fmt::format("w2{}", axes[i]), ev.w2[static_cast<std::size_t>(i)]);
 }
 
+// Fields added after journals were first written: written after steps (so tables derived from the entry order
+// keep their columns), read as NaN when an entry lacks them.
+template <class F>
+void for_each_optional_field(Evaluation& ev, F&& f) {
+  f("pairs_max", ev.pairs_max);
+  f("damping_scale_k", ev.damping_scale_k);
+}
+
+bool parse_number(const std::string& s, double& v) {
+  if (s == "nan" || s == "-nan") {
+    v = std::numeric_limits<double>::quiet_NaN();
+    return true;
+  }
+  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  return ec == std::errc() && ptr == s.data() + s.size();
+}
+
 std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> out;
   std::istringstream in(text);
@@ -58,7 +75,15 @@ std::string format_evaluation(const Evaluation& ev_in) {
   std::string out;
   for_each_field(ev, [&](const std::string& name, double& v) { out += fmt::format("{}={}\n", name, io::format_double(v)); });
   out += fmt::format("steps={}\n", ev.steps);
+  for_each_optional_field(ev, [&](const std::string& name, double& v) { out += fmt::format("{}={}\n", name, io::format_double(v)); });
   return out;
+}
+
+bool optional_evaluation_field(std::string_view name) {
+  bool found = false;
+  Evaluation ev;
+  for_each_optional_field(ev, [&](const std::string& field, double&) { found = found || field == name; });
+  return found;
 }
 
 std::optional<Evaluation> parse_evaluation(const std::string& text) {
@@ -75,13 +100,11 @@ std::optional<Evaluation> parse_evaluation(const std::string& text) {
       ok = false;
       return;
     }
-    const std::string& s = it->second;
-    if (s == "nan" || s == "-nan") {
-      v = std::numeric_limits<double>::quiet_NaN();
-      return;
-    }
-    const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
-    if (ec != std::errc() || ptr != s.data() + s.size()) ok = false;
+    if (!parse_number(it->second, v)) ok = false;
+  });
+  for_each_optional_field(ev, [&](const std::string& name, double& v) {
+    auto it = kv.find(name);
+    if (it != kv.end() && !parse_number(it->second, v)) ok = false;
   });
   auto it = kv.find("steps");
   if (it == kv.end()) return std::nullopt;

@@ -12,6 +12,7 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <string_view>
 
 namespace cordem::calibrate {
 
@@ -19,6 +20,8 @@ namespace cordem::calibrate {
 std::string format_evaluation(const Evaluation& ev);
 /// Returns nothing when the text is not a complete entry.
 std::optional<Evaluation> parse_evaluation(const std::string& text);
+/// Fields an entry may lack (added after the first journals were written); they read as NaN.
+bool optional_evaluation_field(std::string_view name);
 
 /// Whether an entry's text (description and result lines) is complete; entries that are not
 /// are removed when the journal is opened. The default accepts what parse_evaluation accepts.

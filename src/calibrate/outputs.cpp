@@ -103,7 +103,7 @@ std::string trace_csv(const std::vector<ConditionResult>& results) {
   std::string out = io::csv_line({"impact_angle_deg", "impact_velocity_m_s", "stage", "input_cor", "repeat", "seed",
                                   "energetic", "energetic_direct_work", "kinematic", "kinematic_centroid", "kinetic",
                                   "v1x", "v1y", "v1z", "w1x", "w1y", "w1z", "v2x", "v2y", "v2z", "w2x", "w2y", "w2z",
-                                  "steps", "key"});
+                                  "steps", "key", "pairs_max", "damping_scale_k"});
   for (const auto& r : results)
     for (const auto& s : r.stages)
       for (std::size_t i = 0; i < s.repeats.evaluations.size(); ++i) {
@@ -117,6 +117,9 @@ std::string trace_csv(const std::vector<ConditionResult>& results) {
           for (double x : *v) row.push_back(num(x));
         row.push_back(std::to_string(e.steps));
         row.push_back(i < s.repeats.keys.size() ? s.repeats.keys[i] : "");
+        // Added after the first campaigns: at the end, so existing columns keep their positions.
+        row.push_back(num(e.pairs_max));
+        row.push_back(num(e.damping_scale_k));
         out += io::csv_line(row);
       }
   return out;

@@ -397,8 +397,10 @@ calibrate::TaskEvaluator sweep_evaluator(std::shared_ptr<const SweepSpec> spec, 
   };
 }
 
-// The values of `names` from a journal entry's lines (description lines are skipped by name).
-std::optional<std::vector<std::string>> result_fields(const std::string& text, const std::vector<std::string>& names) {
+// The values of `names` from a journal entry's lines (description lines are skipped by name). collide: the names
+// are the forward model's Evaluation fields, some of which older entries lack.
+std::optional<std::vector<std::string>> result_fields(const std::string& text, const std::vector<std::string>& names,
+                                                      bool collide) {
   std::map<std::string, std::string> kv;
   std::istringstream lines(text);
   for (std::string line; std::getline(lines, line);)
@@ -406,6 +408,10 @@ std::optional<std::vector<std::string>> result_fields(const std::string& text, c
   std::vector<std::string> out;
   for (const auto& n : names) {
     auto it = kv.find("result." + n);
+    if (it == kv.end() && collide && calibrate::optional_evaluation_field(n)) {
+      out.emplace_back();  // an entry recorded before the field existed: NaN, written empty like any NaN
+      continue;
+    }
     if (it == kv.end()) return std::nullopt;
     out.push_back(it->second == "nan" || it->second == "-nan" ? std::string() : it->second);
   }
@@ -474,7 +480,9 @@ void run_sweep(const SweepArgs& a) {
   const auto start = std::chrono::steady_clock::now();
   std::string message;
   Journal journal(out / "journal", journal_manifest, message,
-                  [columns](const std::string& text) { return result_fields(text, columns).has_value(); });
+                  [columns, collide = spec->target == Target::collide](const std::string& text) {
+                    return result_fields(text, columns, collide).has_value();
+                  });
   if (!message.empty()) fmt::print(stderr, "sweep: {}\n", message);
   static const std::map<std::string, ProgressMode> kProgress{
       {"auto", ProgressMode::automatic}, {"bar", ProgressMode::bar}, {"lines", ProgressMode::lines}, {"none", ProgressMode::none}};
@@ -520,7 +528,7 @@ void run_sweep(const SweepArgs& a) {
     const int r = static_cast<int>(i % static_cast<std::size_t>(s.repeats));
     std::vector<std::string> row{std::to_string(p), std::to_string(r), std::to_string(seed_of(s, r))};
     row.insert(row.end(), s.points[p].begin(), s.points[p].end());
-    const auto values = result_fields(texts[i], columns);
+    const auto values = result_fields(texts[i], columns, s.target == Target::collide);
     if (!values) throw std::runtime_error(fmt::format("incomplete result for {}", tasks[i].label));
     row.insert(row.end(), values->begin(), values->end());
     table += io::csv_line(row);

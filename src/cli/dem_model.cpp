@@ -5,6 +5,7 @@
 // condition and repeat; every input COR restarts from that state, which equals a full run bit for bit
 // (reuse=0 runs every simulation in full instead).
 #include "calibrate/forward_model.hpp"
+#include "contact/options.hpp"
 #include "core/error.hpp"
 #include "scene/collision_test.hpp"
 
@@ -55,6 +56,8 @@ class DemModel {
     e.v2 = {r.post_v2.x(), r.post_v2.y(), r.post_v2.z()};
     e.w2 = {r.post_w2.x(), r.post_w2.y(), r.post_w2.z()};
     e.steps = static_cast<std::int64_t>(r.steps);
+    e.pairs_max = r.max_pairs;
+    e.damping_scale_k = r.damping_scale_k;
     return e;
   }
 
@@ -114,7 +117,14 @@ calibrate::ForwardModelInfo make_dem_model(const calibrate::ModelContext& ctx) {
     }
     else if (key == "reuse") reuse = flag();
     else if (key == "fast_forward") base.fast_forward = flag();
-    else throw InputError("--model", 0, key, "unknown dem option (known: mode=rig|direct, b_mm=..., reuse=0|1, fast_forward=0|1)");
+    else if (key == "damping") {
+      const auto rule = contact::parse_damping_mass(value);
+      if (!rule)
+        throw InputError("--model", 0, key, fmt::format("unknown rule '{}' (known: {})", value, contact::kDampingMassNames));
+      base.damping = *rule;
+    }
+    else throw InputError("--model", 0, key, "unknown dem option (known: mode=rig|direct, b_mm=..., reuse=0|1, "
+                                             "fast_forward=0|1, damping=edem|contact-point|...)");
   }
   base.mode = mode == "rig" ? scene::CollisionMode::rig : scene::CollisionMode::direct;
   auto model = std::make_shared<DemModel>(base, reuse);
@@ -128,6 +138,8 @@ calibrate::ForwardModelInfo make_dem_model(const calibrate::ModelContext& ctx) {
                               base.grain->name, base.materials.time_step, base.materials.sample_interval,
                               base.post_window, base.perturbation.position_sd, base.perturbation.yaw_sd_deg,
                               base.perturbation.tilt_sd_deg);
+  // The default rule adds nothing, so journals written before the rules were named keep their keys.
+  if (base.damping != contact::DampingMass::edem) info.identity += fmt::format(";damping={}", contact::to_string(base.damping));
   return info;
 }
 

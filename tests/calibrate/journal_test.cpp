@@ -2,6 +2,7 @@
 // SPDX-FileCopyrightText: cordem developers
 // Journal entries round-trip exactly; a changed manifest discards the journal and says so.
 #include "calibrate/journal.hpp"
+#include "calibrate/outputs.hpp"
 #include "support/run_command.hpp"
 
 #include <gtest/gtest.h>
@@ -48,6 +49,54 @@ TEST(Journal, EvaluationsRoundTripBitForBit) {
   }
   EXPECT_EQ(back->steps, ev.steps);
   EXPECT_FALSE(parse_evaluation("energetic=0.5\n").has_value());
+}
+
+TEST(Journal, PairFieldsRoundTripAndOlderEntriesReadThemAsNaN) {
+  Evaluation ev = sample();
+  ev.pairs_max = 2;
+  ev.damping_scale_k = 1.0 / 7.0;
+  const std::string text = format_evaluation(ev);
+  const auto back = parse_evaluation(text);
+  ASSERT_TRUE(back.has_value());
+  expect_same_bits(back->pairs_max, ev.pairs_max);
+  expect_same_bits(back->damping_scale_k, ev.damping_scale_k);
+  // They come after steps, so tables built in entry order (cordem sweep) keep their columns.
+  EXPECT_LT(text.find("steps="), text.find("pairs_max="));
+  // An entry written before the fields existed is still complete.
+  const std::string old_entry = text.substr(0, text.find("pairs_max="));
+  const auto old = parse_evaluation(old_entry);
+  ASSERT_TRUE(old.has_value());
+  EXPECT_TRUE(std::isnan(old->pairs_max));
+  EXPECT_TRUE(std::isnan(old->damping_scale_k));
+  EXPECT_EQ(old->steps, ev.steps);
+  EXPECT_FALSE(parse_evaluation(old_entry + "damping_scale_k=x\n").has_value());
+  EXPECT_TRUE(optional_evaluation_field("pairs_max"));
+  EXPECT_FALSE(optional_evaluation_field("energetic"));
+}
+
+TEST(TraceCsv, NewColumnsComeAfterEveryExistingOne) {
+  ConditionResult r;
+  r.condition.impact_angle_deg = 60;
+  r.condition.impact_velocity_m_s = 0.9;
+  StageResult s;
+  s.stage = "golden1a";
+  s.input_cor = 0.4;
+  Evaluation ev = sample();
+  ev.pairs_max = 3;
+  ev.damping_scale_k = 1.25;
+  s.repeats.evaluations = {ev};
+  s.repeats.seeds = {7};
+  s.repeats.keys = {"abc"};
+  r.stages = {s};
+  const std::string csv = trace_csv({r});
+  const std::string header = csv.substr(0, csv.find('\n'));
+  // The columns users already read, in their order, then the two added ones.
+  EXPECT_EQ(header,
+            "impact_angle_deg,impact_velocity_m_s,stage,input_cor,repeat,seed,energetic,energetic_direct_work,kinematic,"
+            "kinematic_centroid,kinetic,v1x,v1y,v1z,w1x,w1y,w1z,v2x,v2y,v2z,w2x,w2y,w2z,steps,key,pairs_max,"
+            "damping_scale_k");
+  const std::string row = csv.substr(header.size() + 1);
+  EXPECT_NE(row.find(",154321,abc,3,1.25"), std::string::npos) << row;
 }
 
 TEST(Journal, ReopenedJournalFindsRecordedEntriesAndDropsTemporaries) {

@@ -9,6 +9,8 @@
 #include <csignal>
 #include <chrono>
 #include <sys/wait.h>
+#include <set>
+#include <sstream>
 #include <thread>
 #include <unistd.h>
 
@@ -64,6 +66,53 @@ TEST(CalibrateCli, DefaultModelNeedsTheDemModelAndSaysSo) {
   const auto r = run_cordem("calibrate --progress none --out " + (dir / "out").string());
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("the DEM forward model (the collision test) is not available"), std::string::npos) << r.err;
+}
+
+TEST(CalibrateCli, DemDampingRuleEntersTheModelIdentityAndTheTrace) {
+  const auto models = run_cordem("calibrate --list-models");
+  if (models.out.find("dem\n") == std::string::npos) GTEST_SKIP() << "the DEM forward model is not registered";
+  const auto dir = scratch_dir("CalibrateCli.DemDamping");
+  const auto c = write(dir / "conditions.csv",
+                       "impact_angle_deg,impact_velocity_m_s,kinematic_cor_mean,kinematic_cor_stdev\n60,0.9,0.438,0.039\n");
+  // Direct mode, one repeat, one golden iteration: five short collisions per run.
+  const auto run = [&](const std::string& model, const fs::path& out) {
+    const auto r = run_cordem("calibrate --conditions " + c.string() + " --model " + model +
+                              " --repeats 1 --golden-iterations 1 --sweep-points 3 --bootstrap 0 --progress none"
+                              " --jobs 1 --out " + out.string());
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return nlohmann::json::parse(slurp(out / "summary.json"))["model"].get<std::string>();
+  };
+  const std::string plain = run("dem:mode=direct", dir / "edem");
+  const std::string shared = run("dem:mode=direct,damping=contact-point-shared", dir / "shared");
+  // The default adds nothing (older journals keep their keys); another rule must change every key.
+  EXPECT_EQ(plain.find("damping="), std::string::npos) << plain;
+  EXPECT_NE(shared.find(";damping=contact-point-shared"), std::string::npos) << shared;
+  // The simulation keys (trace.csv's key column) of the two runs share nothing.
+  const auto keys = [](const fs::path& out) {
+    std::istringstream in(slurp(out / "trace.csv"));
+    std::string line;
+    std::getline(in, line);
+    EXPECT_EQ(line.substr(line.rfind(",steps,key")), ",steps,key,pairs_max,damping_scale_k");
+    std::set<std::string> found;
+    while (std::getline(in, line)) {
+      std::vector<std::string> fields;
+      std::istringstream row(line);
+      for (std::string f; std::getline(row, f, ',');) fields.push_back(f);
+      EXPECT_EQ(fields.size(), 27u) << line;
+      if (fields.size() == 27u) {
+        found.insert(fields[24]);
+        EXPECT_GE(std::stod(fields[25]), 1.0) << "pairs_max of a collision";
+      }
+    }
+    return found;
+  };
+  const auto a = keys(dir / "edem"), b = keys(dir / "shared");
+  EXPECT_FALSE(a.empty());
+  for (const auto& k : a) EXPECT_EQ(b.count(k), 0u) << k;
+  const auto bad = run_cordem("calibrate --conditions " + c.string() + " --model dem:damping=clump --out " +
+                              (dir / "bad").string());
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("unknown rule 'clump'"), std::string::npos) << bad.err;
 }
 
 TEST(CalibrateCli, CorOutsideZeroOneExitsTwoNamingFileAndLine) {
