@@ -10,6 +10,7 @@
 #include "calibrate/scheduler.hpp"
 #include "calibrate/sha256.hpp"
 #include "cli/command_registry.hpp"
+#include "contact/options.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/version.hpp"
@@ -53,7 +54,7 @@ struct CollideParameter {
   bool numeric;
 };
 constexpr CollideParameter kCollideParameters[] = {
-    {"angle", true}, {"velocity", true}, {"cor", true}, {"mode", false}, {"b_mm", true}};
+    {"angle", true}, {"velocity", true}, {"cor", true}, {"mode", false}, {"b_mm", true}, {"damping", false}};
 
 // Collision-test columns: the forward model's Evaluation, in journal order.
 const std::vector<std::string>& collide_columns() {
@@ -143,7 +144,8 @@ void check_collide_value(const SweepSpec& s, const std::string& name, const toml
                                [&](const CollideParameter& p) { return name == p.name; });
   const std::string file = s.file.string();
   if (it == std::end(kCollideParameters))
-    throw InputError(file, line_of(n), key, "not a collision-test parameter (known: angle, velocity, cor, mode, b_mm)");
+    throw InputError(file, line_of(n), key,
+                     "not a collision-test parameter (known: angle, velocity, cor, mode, b_mm, damping)");
   if (it->numeric) {
     const auto v = n.value<double>();
     if (!v || !std::isfinite(*v)) throw InputError(file, line_of(n), key, "expected a finite number");
@@ -153,6 +155,10 @@ void check_collide_value(const SweepSpec& s, const std::string& name, const toml
                        name == "angle" ? fmt::format("{} is outside (0, 90) degrees", *v)
                        : name == "cor" ? fmt::format("{} is outside (0, 1]", *v)
                                        : fmt::format("{} must be positive", *v));
+  } else if (name == "damping") {
+    const auto v = n.value<std::string>();
+    if (!v || !contact::parse_damping_mass(*v))
+      throw InputError(file, line_of(n), key, fmt::format("must be one of {}", contact::kDampingMassNames));
   } else {
     const auto v = n.value<std::string>();
     if (!v || (*v != "rig" && *v != "direct")) throw InputError(file, line_of(n), key, "must be \"rig\" or \"direct\"");
@@ -307,8 +313,10 @@ std::vector<std::string> scene_overrides(const SweepSpec& s, std::size_t point, 
 }
 
 std::string model_spec(const SweepSpec& s, std::size_t point) {
-  return fmt::format("dem:mode={},b_mm={}", collide_value(s, point, "mode").value_or("rig"),
-                     collide_value(s, point, "b_mm").value_or("130"));
+  std::string spec = fmt::format("dem:mode={},b_mm={}", collide_value(s, point, "mode").value_or("rig"),
+                                 collide_value(s, point, "b_mm").value_or("130"));
+  if (const auto damping = collide_value(s, point, "damping")) spec += ",damping=" + *damping;
+  return spec;
 }
 
 // Runs `cordem simulate` on one point in its own folder, as the command line would.
@@ -362,7 +370,7 @@ calibrate::TaskEvaluator sweep_evaluator(std::shared_ptr<const SweepSpec> spec, 
     if (s.target == Target::collide) {
       calibrate::ForwardModel model;
       {
-        // One model per (mode, b): it caches the rig solve and each repeat's approach.
+        // One model per (mode, b, damping): it caches the rig solve and each repeat's approach.
         const std::lock_guard lock(*mutex);
         const std::string name = model_spec(s, point);
         auto it = models->find(name);

@@ -153,6 +153,31 @@ TEST(SweepCli, BadSpecsExitTwoNamingFileLineAndKey) {
   expect_error("steps", head + "[grid]\nangle = [30]\ncor = { from = 0.3, to = 0.7, steps = 1 }\n",
                ":8: grid.cor.steps: a range needs at least 2 steps");
   expect_error("twice", head + "[grid]\nvelocity = [1]\nangle = [30]\ncor = [0.5]\n", ":5: collide.velocity: also swept");
+  expect_error("damping", head + "[grid]\nangle = [30]\ncor = [0.5]\ndamping = [\"edem\", \"clump\"]\n",
+               ":9: grid.damping: must be one of edem, contact-point");
+}
+
+TEST(SweepCli, DampingRuleIsASweepParameterWithItsOwnColumns) {
+  const auto dir = scratch_dir("SweepCli.Damping");
+  const auto spec = write(dir / "damping.toml",
+                          "[sweep]\ntarget = \"collide\"\n[collide]\nmode = \"direct\"\nangle = 60\nvelocity = 0.9\n"
+                          "cor = 0.474\n[grid]\ndamping = [\"edem\", \"contact-point-shared\"]\n");
+  const auto r = run_cordem("sweep " + spec.string() + " --progress none --jobs 1 --out " + (dir / "out").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string csv = slurp(dir / "out" / "sweep.csv");
+  std::istringstream in(csv);
+  std::string header, edem, shared;
+  std::getline(in, header);
+  std::getline(in, edem);
+  std::getline(in, shared);
+  // The forward model's fields in journal order: the two pair fields come after steps.
+  EXPECT_EQ(header.substr(header.rfind(",steps")), ",steps,pairs_max,damping_scale_k");
+  EXPECT_EQ(header.substr(0, header.find(",energetic")), "point,repeat,seed,damping");
+  const auto last = [](const std::string& row) { return std::stod(row.substr(row.rfind(',') + 1)); };
+  // One repeat is perturbed (seed 1), so the exact k differs from the unperturbed one; its size does not:
+  // the body-mass rule over-damps the eccentric tip contact, the shared contact-point rule does not.
+  EXPECT_GT(last(edem), 1.3) << edem;
+  EXPECT_NEAR(last(shared), 1.0, 0.05) << shared;
 }
 
 }  // namespace
