@@ -41,6 +41,13 @@ struct GrainArgs {
 
 nlohmann::json vec_json(const Vec3& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
 
+// Centres closer than this fraction of the smaller radius count as near-coincident (docs/grain.md).
+constexpr double kNearCoincidentFraction = 0.25;
+
+nlohmann::json pair_json(const geometry::SpherePairDistance& p) {
+  return {{"spheres", {p.first, p.second}}, {"distance_m", p.distance}, {"distance_over_radius", p.ratio}};
+}
+
 geometry::ClumpTemplate build_grain(const GrainArgs& a, geometry::WedgeGrainDims& dims) {
   if (!a.template_file.empty()) {
     return io::read_clump_template_csv(a.template_file, std::filesystem::path(a.template_file).stem().string(),
@@ -75,6 +82,9 @@ void run_grain(const GrainArgs& a) {
   const double mass = grain.volume * a.density;
   const Vec3 moments = grain.principal_inertia_per_density * a.density;
   const Vec3 box = geometry::principal_extent(grain);
+  const auto near = geometry::near_coincident_spheres(grain, kNearCoincidentFraction);
+  const auto closest = geometry::closest_sphere_pair(grain);
+  const bool has_pair = grain.radius.size() > 1;
 
   std::vector<std::string> written;
   if (!a.out.empty()) {
@@ -112,6 +122,10 @@ void run_grain(const GrainArgs& a) {
     j["input_centroid_m"] = vec_json(grain.input_centroid);
     const Quat& q = grain.principal_to_input;
     j["principal_to_input_wxyz"] = {q.w(), q.x(), q.y(), q.z()};
+    j["near_coincident_fraction"] = kNearCoincidentFraction;
+    j["near_coincident_pairs"] = nlohmann::json::array();
+    for (const auto& p : near) j["near_coincident_pairs"].push_back(pair_json(p));
+    j["closest_pair"] = has_pair ? pair_json(closest) : nlohmann::json(nullptr);
     j["files"] = written;
     std::fputs((j.dump(2) + "\n").c_str(), stdout);
     return;
@@ -125,6 +139,14 @@ void run_grain(const GrainArgs& a) {
   text += fmt::format("bounding box       {:.4f} x {:.4f} x {:.4f} mm (principal axes 1, 2, 3)\n", box.x() * 1e3,
                       box.y() * 1e3, box.z() * 1e3);
   text += fmt::format("bounding radius    {:.4f} mm\n", grain.bounding_radius * 1e3);
+  if (has_pair)
+    text += fmt::format("closest centres    spheres {} and {}, {:.4f} mm apart ({:.3f} of the smaller radius)\n",
+                        closest.first, closest.second, closest.distance * 1e3, closest.ratio);
+  text += fmt::format("near-coincident    {} pair(s) closer than {} of the smaller radius{}", near.size(),
+                      kNearCoincidentFraction, near.empty() ? "\n" : ":");
+  for (const auto& p : near)
+    text += fmt::format(" {}-{} ({:.3f})", p.first, p.second, p.ratio);
+  if (!near.empty()) text += "\n";
   for (const auto& f : written) text += fmt::format("wrote              {}\n", f);
   std::fputs(text.c_str(), stdout);
 }

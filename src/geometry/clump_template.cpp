@@ -56,6 +56,30 @@ Vec3 principal_extent(const ClumpTemplate& clump) {
   return clump.radius.empty() ? Vec3::Zero() : Vec3(hi - lo);
 }
 
+namespace {
+SpherePairDistance pair_distance(const ClumpTemplate& clump, std::size_t i, std::size_t j) {
+  const double d = (clump.local_center[i] - clump.local_center[j]).norm();
+  return {i, j, d, d / std::min(clump.radius[i], clump.radius[j])};
+}
+}  // namespace
+
+std::vector<SpherePairDistance> near_coincident_spheres(const ClumpTemplate& clump, double fraction) {
+  std::vector<SpherePairDistance> out;
+  for (std::size_t i = 0; i < clump.radius.size(); ++i)
+    for (std::size_t j = i + 1; j < clump.radius.size(); ++j)
+      if (const auto p = pair_distance(clump, i, j); p.ratio < fraction) out.push_back(p);
+  return out;
+}
+
+SpherePairDistance closest_sphere_pair(const ClumpTemplate& clump) {
+  SpherePairDistance best;
+  best.ratio = HUGE_VAL;
+  for (std::size_t i = 0; i < clump.radius.size(); ++i)
+    for (std::size_t j = i + 1; j < clump.radius.size(); ++j)
+      if (const auto p = pair_distance(clump, i, j); p.ratio < best.ratio) best = p;
+  return best;
+}
+
 ClumpTemplate make_clump_template(std::string name, std::span<const Vec3> centers, std::span<const double> radii) {
   const MassProperties mp = union_of_spheres(centers, radii);
   ClumpTemplate t;

@@ -34,6 +34,21 @@ Mat3 principal_axes(const Mat3& inertia, Vec3& moments_ascending);
 /// Extent of the spheres (centre ± radius) along each principal axis: length, width, thickness of a grain.
 Vec3 principal_extent(const ClumpTemplate& clump);
 
+/// Two spheres of a template and the distance between their centres.
+struct SpherePairDistance {
+  std::size_t first = 0, second = 0;  ///< sphere indices, first < second
+  double distance = 0;                ///< m
+  double ratio = 0;                   ///< distance / the smaller radius
+};
+
+/// Sphere pairs whose centres lie closer than `fraction` of the smaller radius, in index order. A body that
+/// touches the clump there meets two element pairs at once (docs/grain.md, "Near-coincident spheres").
+std::vector<SpherePairDistance> near_coincident_spheres(const ClumpTemplate& clump, double fraction);
+
+/// The pair of spheres with the closest centres relative to the smaller radius (the smallest ratio); for fewer
+/// than two spheres, none (second == first).
+SpherePairDistance closest_sphere_pair(const ClumpTemplate& clump);
+
 /// Builds the template of the union of the given spheres (mass properties by union_of_spheres).
 /// Throws std::invalid_argument on invalid spheres (see union_of_spheres).
 ClumpTemplate make_clump_template(std::string name, std::span<const Vec3> centers, std::span<const double> radii);

@@ -122,6 +122,43 @@ TEST(GrainCommand, TextOutputReportsTheSameMass) {
   EXPECT_NE(r.out.find("principal moments"), std::string::npos);
 }
 
+TEST(GrainCommand, NearCoincidentPairsAreThoseTheTemplateFileGives) {
+  // The sphere pairs closer than a quarter of the smaller radius, computed here from the checked-in default
+  // template, must be the ones `cordem grain` reports; and its closest pair the one with the smallest ratio.
+  std::vector<Vec3> c;
+  std::vector<double> r;
+  read_spheres(source_dir() / "data" / "grain" / "wedge_maize_42.csv", c, r);
+  ASSERT_EQ(c.size(), 42u);
+  std::vector<std::pair<std::size_t, std::size_t>> expected;
+  double best = 1e300;
+  std::pair<std::size_t, std::size_t> closest;
+  for (std::size_t i = 0; i < c.size(); ++i)
+    for (std::size_t k = i + 1; k < c.size(); ++k) {
+      const double ratio = (c[i] - c[k]).norm() / std::min(r[i], r[k]);
+      if (ratio < 0.25) expected.emplace_back(i, k);
+      if (ratio < best) best = ratio, closest = {i, k};
+    }
+  const auto j = grain_json("");
+  EXPECT_DOUBLE_EQ(j.at("near_coincident_fraction").get<double>(), 0.25);
+  const auto& pairs = j.at("near_coincident_pairs");
+  ASSERT_EQ(pairs.size(), expected.size()) << pairs.dump();
+  for (std::size_t n = 0; n < expected.size(); ++n) {
+    EXPECT_EQ(pairs[n].at("spheres").at(0).get<std::size_t>(), expected[n].first);
+    EXPECT_EQ(pairs[n].at("spheres").at(1).get<std::size_t>(), expected[n].second);
+  }
+  EXPECT_EQ(j.at("closest_pair").at("spheres").at(0).get<std::size_t>(), closest.first);
+  EXPECT_NEAR(j.at("closest_pair").at("distance_over_radius").get<double>(), best, 1e-9);
+
+  // A template with one pair 0.1 r apart (and a third sphere well clear) reports that pair, in the text too.
+  const auto dir = scratch_dir("GrainCommand.NearCoincident");
+  std::ofstream(dir / "t.csv") << "x,y,z,r\n0,0,0,0.002\n0.0002,0,0,0.002\n0.003,0,0,0.002\n";
+  const auto t = grain_json("--template " + (dir / "t.csv").string());
+  ASSERT_EQ(t.at("near_coincident_pairs").size(), 1u);
+  EXPECT_NEAR(t.at("near_coincident_pairs")[0].at("distance_m").get<double>(), 0.0002, 1e-12);
+  const CommandResult text = run_cordem("grain --template " + (dir / "t.csv").string());
+  EXPECT_NE(text.out.find("near-coincident    1 pair(s)"), std::string::npos) << text.out;
+}
+
 // Exit status 2 and the expected `path:line: key: message` start.
 void expect_bad_input(const std::string& args, const std::string& message_start) {
   const CommandResult r = run_cordem("grain " + args);
