@@ -254,7 +254,8 @@ void World::share_damping_mass() {
     double total = 0;
     for (; end < n && same_group(end); ++end) total += share_stiffness_[std::get<3>(share_order_[end])];
     // c_k = 2 sqrt(5/6) |beta| sqrt(S_k m S_k / S) sums to 2 sqrt(5/6) |beta| sqrt(S m): one contact's damping.
-    for (std::size_t j = g; j < end; ++j) {
+    // A group touching at zero overlap has no stiffness and no damping to share.
+    for (std::size_t j = g; total > 0.0 && j < end; ++j) {
       const std::uint32_t k = std::get<3>(share_order_[j]);
       contacts_[k].damping_mass *= share_stiffness_[k] / total;
     }
