@@ -121,7 +121,7 @@ std::string trace_csv(const std::vector<ConditionResult>& results) {
   std::string out = io::csv_line({"impact_angle_deg", "impact_velocity_m_s", "stage", "input_cor", "repeat", "seed",
                                   "energetic", "energetic_direct_work", "kinematic", "kinematic_centroid", "kinetic",
                                   "v1x", "v1y", "v1z", "w1x", "w1y", "w1z", "v2x", "v2y", "v2z", "w2x", "w2y", "w2z",
-                                  "steps", "key", "model_variant"});
+                                  "steps", "key", "model_variant", "pairs_max", "damping_scale_k"});
   for (const auto& r : results)
     for (const auto& s : r.stages)
       for (std::size_t i = 0; i < s.repeats.evaluations.size(); ++i) {
@@ -136,6 +136,9 @@ std::string trace_csv(const std::vector<ConditionResult>& results) {
         row.push_back(std::to_string(e.steps));
         row.push_back(i < s.repeats.keys.size() ? s.repeats.keys[i] : "");
         row.push_back(s.variant);
+        // Added after the first campaigns: at the end, so existing columns keep their positions.
+        row.push_back(num(e.pairs_max));
+        row.push_back(num(e.damping_scale_k));
         out += io::csv_line(row);
       }
   return out;

@@ -5,6 +5,7 @@
 #include "calibrate/campaign.hpp"
 #include "calibrate/inputs.hpp"
 #include "cli/command_registry.hpp"
+#include "contact/options.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "io/template_csv.hpp"
@@ -153,7 +154,10 @@ void run_collide(const CollideOptions& o) {
                   {"compression_s", scal([](const R& r) { return r.collision.contact.compression_duration; })},
                   {"peak_normal_force_N", scal([](const R& r) { return r.collision.contact.peak_normal_force; })},
                   {"peak_tangential_force_N", scal([](const R& r) { return r.collision.contact.peak_tangential_force; })},
-                  {"stages", scal([](const R& r) { return static_cast<double>(r.collision.stages.size()); })}};
+                  {"stages", scal([](const R& r) { return static_cast<double>(r.collision.stages.size()); })},
+                  {"pairs_max", scal([](const R& r) { return static_cast<double>(r.max_pairs); })},
+                  {"pairs_mean", scal([](const R& r) { return r.mean_pairs; })},
+                  {"damping_scale_k", scal([](const R& r) { return r.damping_scale_k; })}};
   j["post"] = {{"grain1", {{"v", vec([](const R& r) { return r.post_v1; })}, {"w", vec([](const R& r) { return r.post_w1; })}}},
                {"grain2", {{"v", vec([](const R& r) { return r.post_v2; })}, {"w", vec([](const R& r) { return r.post_w2; })}}}};
   double simulated = 0;
@@ -170,10 +174,14 @@ void run_collide(const CollideOptions& o) {
     std::printf("%s\n", j.dump(2).c_str());
     return;
   }
-  const auto show = [](const nlohmann::json& v) {
-    return v.is_object() ? fmt::format("{:.4f} +- {:.4f}", v["mean"].get<double>(), v["sd"].get<double>())
-                         : fmt::format("{:.4f}", v.get<double>());
+  // A NaN (k with input COR 1, where nothing is damped) is null in JSON.
+  const auto show_as = [](const nlohmann::json& v, const char* spec) {
+    const auto number = [&](const nlohmann::json& x) {
+      return x.is_null() ? std::string("nan") : fmt::format(fmt::runtime(spec), x.get<double>());
+    };
+    return v.is_object() ? fmt::format("{} +- {}", number(v["mean"]), number(v["sd"])) : number(v);
   };
+  const auto show = [&](const nlohmann::json& v) { return show_as(v, "{:.4f}"); };
   std::printf("%s", fmt::format("collision test: {} deg, {} m/s, input COR {:.4f}, mode {}, {} run(s)\n", o.angle_deg,
                                 o.velocity, cor, o.mode, o.repeats).c_str());
   if (config.mode == scene::CollisionMode::rig)
@@ -186,6 +194,9 @@ void run_collide(const CollideOptions& o) {
   std::printf("%s", fmt::format("  contact {} s, compression {} s, peak normal force {} N\n",
                                 show(j["contact"]["duration_s"]), show(j["contact"]["compression_s"]),
                                 show(j["contact"]["peak_normal_force_N"])).c_str());
+  std::printf("%s", fmt::format("  element pairs: at most {}, impulse-weighted mean {}; damping scale k {} (rule {})\n",
+                                show_as(j["contact"]["pairs_max"], "{:.4g}"), show_as(j["contact"]["pairs_mean"], "{:.4g}"),
+                                show(j["contact"]["damping_scale_k"]), contact::to_string(config.damping)).c_str());
   std::printf("%s", fmt::format("  {} steps, {:.3g} s simulated, {:.3g} s wall\n", steps, simulated, wall).c_str());
 }
 

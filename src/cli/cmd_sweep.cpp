@@ -11,10 +11,12 @@
 #include "calibrate/scheduler.hpp"
 #include "calibrate/sha256.hpp"
 #include "cli/command_registry.hpp"
+#include "contact/options.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/version.hpp"
 #include "io/csv.hpp"
+#include "scene/collision_options.hpp"
 #include "scene/scene.hpp"
 #include "scene/toml_reader.hpp"
 
@@ -143,8 +145,21 @@ void check_collide_value(const SweepSpec& s, const std::string& name, const toml
   const auto it = std::find_if(std::begin(kCollideParameters), std::end(kCollideParameters),
                                [&](const CollideParameter& p) { return name == p.name; });
   const std::string file = s.file.string();
-  if (it == std::end(kCollideParameters))
-    throw InputError(file, line_of(n), key, "not a collision-test parameter (known: angle, velocity, cor, mode, b_mm)");
+  if (it == std::end(kCollideParameters)) {
+    // The pose, scatter, camera and damping options of cordem collide, checked by the same table.
+    if (scene::is_collision_option(name)) {
+      scene::CollisionTestConfig probe;
+      try {
+        scene::set_collision_option(probe, name, value_text(n), file, line_of(n));
+      } catch (const InputError& e) {
+        throw InputError(file, line_of(n), key, e.message());  // the sweep file's key (grid.NAME), not collide's
+      }
+      return;
+    }
+    throw InputError(file, line_of(n), key,
+                     "not a collision-test parameter (known: angle, velocity, cor, mode, b_mm and cordem collide's "
+                     "pose options: yaw, pitch, pose, damping, camera-centre, ...)");
+  }
   if (it->numeric) {
     const auto v = n.value<double>();
     if (!v || !std::isfinite(*v)) throw InputError(file, line_of(n), key, "expected a finite number");
@@ -308,8 +323,11 @@ std::vector<std::string> scene_overrides(const SweepSpec& s, std::size_t point, 
 }
 
 std::string model_spec(const SweepSpec& s, std::size_t point) {
-  return fmt::format("dem:mode={},b_mm={}", collide_value(s, point, "mode").value_or("rig"),
-                     collide_value(s, point, "b_mm").value_or("130"));
+  std::string spec = fmt::format("dem:mode={},b_mm={}", collide_value(s, point, "mode").value_or("direct"),
+                                 collide_value(s, point, "b_mm").value_or("130"));
+  for (const auto& option : scene::collision_options())
+    if (const auto v = collide_value(s, point, option.name)) spec += fmt::format(",{}={}", option.name, *v);
+  return spec;
 }
 
 // Runs `cordem simulate` on one point in its own folder, as the command line would.
@@ -363,7 +381,7 @@ calibrate::TaskEvaluator sweep_evaluator(std::shared_ptr<const SweepSpec> spec, 
     if (s.target == Target::collide) {
       calibrate::ForwardModel model;
       {
-        // One model per (mode, b): it caches the rig solve and each repeat's approach.
+        // One model per (mode, b and the collide options): it caches the rig solve and each repeat's approach.
         const std::lock_guard lock(*mutex);
         const std::string name = model_spec(s, point);
         auto it = models->find(name);
@@ -399,8 +417,10 @@ calibrate::TaskEvaluator sweep_evaluator(std::shared_ptr<const SweepSpec> spec, 
   };
 }
 
-// The values of `names` from a journal entry's lines (description lines are skipped by name).
-std::optional<std::vector<std::string>> result_fields(const std::string& text, const std::vector<std::string>& names) {
+// The values of `names` from a journal entry's lines (description lines are skipped by name). collide: the names
+// are the forward model's Evaluation fields, some of which older entries lack.
+std::optional<std::vector<std::string>> result_fields(const std::string& text, const std::vector<std::string>& names,
+                                                      bool collide) {
   std::map<std::string, std::string> kv;
   std::istringstream lines(text);
   for (std::string line; std::getline(lines, line);)
@@ -408,6 +428,10 @@ std::optional<std::vector<std::string>> result_fields(const std::string& text, c
   std::vector<std::string> out;
   for (const auto& n : names) {
     auto it = kv.find("result." + n);
+    if (it == kv.end() && collide && calibrate::optional_evaluation_field(n)) {
+      out.emplace_back();  // an entry recorded before the field existed: NaN, written empty like any NaN
+      continue;
+    }
     if (it == kv.end()) return std::nullopt;
     out.push_back(it->second == "nan" || it->second == "-nan" ? std::string() : it->second);
   }
@@ -476,7 +500,9 @@ void run_sweep(const SweepArgs& a) {
   const auto start = std::chrono::steady_clock::now();
   std::string message;
   Journal journal(out / "journal", journal_manifest, message,
-                  [columns](const std::string& text) { return result_fields(text, columns).has_value(); });
+                  [columns, collide = spec->target == Target::collide](const std::string& text) {
+                    return result_fields(text, columns, collide).has_value();
+                  });
   if (!message.empty()) fmt::print(stderr, "sweep: {}\n", message);
   static const std::map<std::string, ProgressMode> kProgress{
       {"auto", ProgressMode::automatic}, {"bar", ProgressMode::bar}, {"lines", ProgressMode::lines}, {"none", ProgressMode::none}};
@@ -522,7 +548,7 @@ void run_sweep(const SweepArgs& a) {
     const int r = static_cast<int>(i % static_cast<std::size_t>(s.repeats));
     std::vector<std::string> row{std::to_string(p), std::to_string(r), std::to_string(seed_of(s, r))};
     row.insert(row.end(), s.points[p].begin(), s.points[p].end());
-    const auto values = result_fields(texts[i], columns);
+    const auto values = result_fields(texts[i], columns, s.target == Target::collide);
     if (!values) throw std::runtime_error(fmt::format("incomplete result for {}", tasks[i].label));
     row.insert(row.end(), values->begin(), values->end());
     table += io::csv_line(row);

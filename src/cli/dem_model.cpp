@@ -5,6 +5,7 @@
 // condition and repeat; every input COR restarts from that state, which equals a full run bit for bit
 // (reuse=0 runs every simulation in full instead).
 #include "calibrate/forward_model.hpp"
+#include "contact/options.hpp"
 #include "core/error.hpp"
 #include "scene/collision_options.hpp"
 #include "scene/collision_test.hpp"
@@ -68,6 +69,8 @@ class DemModel {
     e.v2 = {r.post_v2.x(), r.post_v2.y(), r.post_v2.z()};
     e.w2 = {r.post_w2.x(), r.post_w2.y(), r.post_w2.z()};
     e.steps = static_cast<std::int64_t>(r.steps);
+    e.pairs_max = r.max_pairs;
+    e.damping_scale_k = r.damping_scale_k;
     return e;
   }
 
