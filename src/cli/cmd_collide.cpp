@@ -140,6 +140,7 @@ void run_collide(const CollideOptions& o) {
   j["input"] = {{"angle_deg", o.angle_deg}, {"velocity_m_s", o.velocity}, {"cor", cor}, {"mode", o.mode},
                 {"repeats", o.repeats}, {"seed", o.seed}};
   for (const auto& [name, value] : scene::collision_option_values(config)) j["input"]["collision_options"][name] = value;
+  j["input"]["damping"] = contact::to_string(config.damping);
   j["rig"] = {{"a_mm", config.rig.a * 1e3}, {"b_mm", config.rig.b * 1e3}, {"c_mm", config.rig.c * 1e3},
               {"d_mm", config.rig.d * 1e3}, {"beta_deg", config.rig.beta_deg}};
   j["impact"] = {{"velocity_m_s", scal([](const R& r) { return r.impact.velocity; })},
