@@ -20,7 +20,7 @@ struct Registry {
   std::mutex mutex;
   std::map<std::string, ForwardModelFactory> factories;
   Registry() {
-    for (const char* name : {"synthetic-identity", "synthetic-affine", "synthetic-quadratic"}) {
+    for (const char* name : {"synthetic-identity", "synthetic-affine", "synthetic-quadratic", "synthetic-impact"}) {
       const std::string n = name;
       factories[n] = [n](const ModelContext& c) { return make_synthetic_model(n, c.options); };
     }

@@ -60,7 +60,71 @@ double synthetic_value(const SyntheticSpec& spec, double e, std::uint64_t seed) 
   return f;
 }
 
+SyntheticImpact synthetic_impact(double e, double pitch_deg, double camera_centre_s, double angle_deg, double speed) {
+  // Two mirrored rigid grains, a frictionless impulse P along X at height h = L sin(pitch) above each centre of
+  // mass: the pair's effective mass along X is 1 / (2 (1/M + h^2/I)), so P = (1 + e) V0 / (1/M + h^2/I) for the
+  // approach speed V0 = V cos(angle) of each grain; dV_X = P / M, w_Y = P h / I. V_Z is the impact's plus the free
+  // fall until the camera window's centre (the collision adds none: the impulse is horizontal).
+  constexpr double kMass = 3.09e-4, kInertia = 3.14e-9, kHalfLength = 6e-3, kGravity = 9.81, kDeg = 3.14159265358979323846 / 180;
+  const double h = kHalfLength * std::sin(pitch_deg * kDeg);
+  const double v0 = speed * std::cos(angle_deg * kDeg);
+  const double impulse = (1.0 + e) * v0 / (1.0 / kMass + h * h / kInertia);
+  SyntheticImpact out;
+  out.vx = v0 - impulse / kMass;
+  out.wy = impulse * h / kInertia;
+  out.vz = -(speed * std::sin(angle_deg * kDeg) + kGravity * camera_centre_s);
+  return out;
+}
+
+namespace {
+
+// The measured calibration's per-request options (Condition::model_variant) that the impact model reads.
+std::map<std::string, double> variant_values(const std::string& variant) {
+  std::map<std::string, double> out;
+  std::size_t pos = 0;
+  while (pos < variant.size()) {
+    const std::size_t end = std::min(variant.find(';', pos), variant.size());
+    const std::string item = variant.substr(pos, end - pos);
+    pos = end + 1;
+    const auto eq = item.find('=');
+    if (eq == std::string::npos) continue;
+    double v = 0;
+    const std::string text = item.substr(eq + 1);
+    const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+    if (ec == std::errc() && ptr == text.data() + text.size()) out[item.substr(0, eq)] = v;
+  }
+  return out;
+}
+
+ForwardModelInfo make_impact_model(const std::string& options) {
+  auto opts = parse_options(options);
+  const double pitch = opts.count("pitch") ? opts["pitch"] : 17.0;
+  opts.erase("pitch");
+  if (!opts.empty()) throw InputError("--model", 0, opts.begin()->first, "unknown option of synthetic-impact (known: pitch)");
+  ForwardModelInfo info;
+  info.identity = fmt::format("synthetic-impact:pitch={}", pitch);
+  info.evaluate = [pitch](const Condition& c, double input, int, std::uint64_t) {
+    const auto v = variant_values(c.model_variant);
+    const double p = v.count("pitch") ? v.at("pitch") : pitch;
+    const double camera = (v.count("camera-centre") ? v.at("camera-centre") : 1.5) * 1e-3;
+    const SyntheticImpact s = synthetic_impact(input, p, camera, c.impact_angle_deg, c.impact_velocity_m_s);
+    Evaluation ev;
+    ev.energetic = ev.energetic_direct_work = ev.kinematic = ev.kinetic = input;  // frictionless point impulse
+    ev.kinematic_centroid = -s.vx / (c.impact_velocity_m_s * std::cos(c.impact_angle_deg * 3.14159265358979323846 / 180));
+    ev.v1 = {s.vx, 0.0, s.vz};
+    ev.v2 = {-s.vx, 0.0, s.vz};
+    ev.w1 = {0.0, s.wy, 0.0};
+    ev.w2 = {0.0, -s.wy, 0.0};
+    ev.steps = 1;
+    return ev;
+  };
+  return info;
+}
+
+}  // namespace
+
 ForwardModelInfo make_synthetic_model(const std::string& name, const std::string& options) {
+  if (name == "synthetic-impact") return make_impact_model(options);
   auto opts = parse_options(options);
   auto take = [&](const std::string& key, double fallback) {
     auto it = opts.find(key);

@@ -29,4 +29,12 @@ ForwardModelInfo make_synthetic_model(const std::string& name, const std::string
 /// Mean F(e) of a synthetic spec and its per-repeat noise; exposed for tests.
 double synthetic_value(const SyntheticSpec& spec, double e, std::uint64_t seed);
 
+/// `synthetic-impact`: post-collision velocities of grain 1 in closed form (a frictionless point impulse between
+/// two mirrored rigid grains whose contact sits L sin(pitch) above the centres of mass; docs/calibration.md), for
+/// testing the measured calibration. The model reads pitch and camera-centre (ms) from Condition::model_variant.
+struct SyntheticImpact {
+  double vx = 0, vz = 0, wy = 0;
+};
+SyntheticImpact synthetic_impact(double e, double pitch_deg, double camera_centre_s, double angle_deg, double speed);
+
 }  // namespace cordem::calibrate

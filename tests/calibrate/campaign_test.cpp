@@ -27,9 +27,11 @@ ConditionEvaluator direct(const ForwardModelInfo& model, const Condition& c, int
     std::vector<RepeatSet> out;
     for (const auto& req : requests) {
       RepeatSet set;
+      Condition with_variant = c;
+      with_variant.model_variant = req.variant;
       for (int r = 0; r < repeats; ++r) {
         set.seeds.push_back(repeat_seed(seed, c, r));
-        set.evaluations.push_back(model.evaluate(c, req.input_cor, r, set.seeds.back()));
+        set.evaluations.push_back(model.evaluate(with_variant, req.input_cor, r, set.seeds.back()));
         ++count;
       }
       out.push_back(set);
@@ -70,6 +72,48 @@ TEST(Calibration, BothMethodsFindThePapersFixedPointOfANoisyQuadraticModel) {
     ASSERT_NE(r.stage("kinematic_input"), nullptr);
     ASSERT_NE(r.stage("calibrated_input"), nullptr);
     EXPECT_DOUBLE_EQ(r.stage("calibrated_input")->input_cor, r.value);
+  }
+}
+
+// Measurements made by the closed-form impact model itself at a known COR, pitch and camera window: the measured
+// method must find all three, and its verification must put every value inside (it reproduces them exactly).
+TEST(Calibration, MeasuredMethodRecoversTheCorPitchAndCameraWindowThatMadeTheMeasurements) {
+  struct Truth {
+    double angle, speed, e, pitch, camera_ms;
+  };
+  for (const Truth& t : {Truth{60, 0.9, 0.62, 18.0, 6.0}, Truth{40, 0.9, 0.45, 14.0, 9.0}, Truth{60, 1.7, 0.8, 21.0, 4.0}}) {
+    const SyntheticImpact s = synthetic_impact(t.e, t.pitch, t.camera_ms * 1e-3, t.angle, t.speed);
+    MethodOptions o;
+    o.method = Method::measured;
+    o.repeats = 1;
+    for (int g = 1; g <= 2; ++g) {
+      GrainMeasurement m;
+      m.impact_angle_deg = t.angle;
+      m.impact_velocity_m_s = t.speed;
+      m.grain = g;
+      m.vx = {std::abs(s.vx), 0.01};
+      m.vy = {0.01, 0.01};
+      m.vz = {std::abs(s.vz), 0.01};
+      m.wy = {std::abs(s.wy), 2.0};
+      o.measurements.push_back(m);
+    }
+    const Condition c = condition(t.angle, t.speed, 0.4);
+    long n = 0;
+    const ForwardModelInfo model = make_forward_model("synthetic-impact", {});
+    const ConditionResult r = calibrate_condition(c, o, direct(model, c, 1, 1, n), 1);
+    ASSERT_EQ(r.status, CalibrationStatus::ok) << r.message;
+    ASSERT_TRUE(r.measured.has_value());
+    // Golden sections of 6-10 reductions on ranges of 0.06-1 wide end within a few thousandths of the optimum.
+    EXPECT_NEAR(r.value, t.e, 0.005) << t.angle << " " << t.speed;
+    EXPECT_NEAR(r.measured->pitch_deg, t.pitch, 0.1);
+    // V_Z depends on the window alone here: g dt = 0.01 m/s needs 1 ms, so the window is found to far better.
+    EXPECT_NEAR(r.measured->camera_centre_ms, t.camera_ms, 1e-6);
+    EXPECT_EQ(r.measured->inside(), 8);  // V_Y: the impact leaves it at 0, inside 0.01 +- 2 x 0.01
+    EXPECT_LT(r.measured->mean_relative_error(), 0.01);
+    EXPECT_LT(r.ci.low, r.value);
+    EXPECT_GT(r.ci.high, r.value);
+    ASSERT_NE(r.stage("calibrated_input"), nullptr);
+    EXPECT_EQ(r.stage("calibrated_input")->variant, r.measured->variant);
   }
 }
 
