@@ -23,6 +23,7 @@
 #include <set>
 #include <stdexcept>
 #include <thread>
+#include <tuple>
 
 namespace cordem::calibrate {
 
@@ -321,9 +322,10 @@ MeanSd mean_sd(const std::vector<double>& values) {
 }
 
 long ConditionResult::simulations() const {
-  std::set<std::pair<double, std::size_t>> distinct;
+  // The model variant is part of a simulation (the measured method evaluates one COR at several poses).
+  std::set<std::tuple<double, std::string, std::size_t>> distinct;
   for (const auto& s : stages)
-    for (std::size_t r = 0; r < s.repeats.evaluations.size(); ++r) distinct.insert({s.input_cor, r});
+    for (std::size_t r = 0; r < s.repeats.evaluations.size(); ++r) distinct.insert({s.input_cor, s.variant, r});
   return static_cast<long>(distinct.size());
 }
 
