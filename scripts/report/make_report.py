@@ -206,6 +206,54 @@ class Collision:
                    alpha=0.08, label="restitution")
 
 
+# The paper's example collision (60 deg, 0.9 m/s; Section 4.1, METHOD.md sections 3 and 7).
+PAPER_EXAMPLE = {"compression_us": 49.0, "contact_us": 142.0, "peak_normal_force_N": 1.0, "energetic_cor": 0.474,
+                 "stages": ["compression + positive deceleration slip", "compression + reverse acceleration slip",
+                            "restitution + reverse acceleration slip", "restitution + reverse deceleration slip"]}
+
+
+def paper_section_4_1(rep, s):
+    """The example collision beside the paper's Section 4.1, point by point, each difference with its reason."""
+    contact, cor, stages = s["contact"], s["cor"], s.get("stages") or []
+    num = lambda v: v if v is not None else math.nan
+    comp_us, dur_us = num(contact["compression_s"]) * 1e6, num(contact["duration_s"]) * 1e6
+    peak, impulse = num(contact["peak_normal_force_N"]), num(contact.get("normal_impulse_Ns"))
+    mean_force = impulse / (dur_us * 1e-6) if dur_us > 0 else math.nan
+    slip = [f"{st['phase']} + {st['slip'].replace('_', ' ')}" for st in stages]
+    d_rot = sum(st[b]["delta_rotational_J"] for st in stages for b in ("body1", "body2"))
+    d_trans = sum(st[b]["delta_translational_J"] for st in stages for b in ("body1", "body2"))
+    w_t = sum(st["work_tangential_J"] for st in stages)
+    w_n = sum(abs(st["work_normal_J"]) for st in stages)
+    paper_stage_set = {"positive_deceleration", "reverse_acceleration", "reverse_deceleration"}
+    seen = {st["slip"] for st in stages}
+    rows = [
+        ["compression (us)", fmt(PAPER_EXAMPLE["compression_us"], 3), fmt(comp_us, 3),
+         f"{100 * (comp_us / PAPER_EXAMPLE['compression_us'] - 1):+.0f} %: Hertz stiffness of the tip spheres (r = 1.9-2.0 mm) "
+         "and the effective mass at the contact set it; the paper's sphere layout is not published"],
+        ["whole contact (us)", fmt(PAPER_EXAMPLE["contact_us"], 3), fmt(dur_us, 3),
+         f"{100 * (dur_us / PAPER_EXAMPLE['contact_us'] - 1):+.0f} %: restitution lasts {fmt(dur_us - comp_us, 3)} us "
+         f"against the paper's {fmt(PAPER_EXAMPLE['contact_us'] - PAPER_EXAMPLE['compression_us'], 3)} us; the shape of "
+         "the tip (its spheres and their overlap) decides the pulse and the paper's layout is not published"],
+        ["peak normal force (N)", "of order 1", fmt(peak, 3),
+         f"the normal impulse ({fmt(impulse * 1e3, 3)} mN s) is what the measured rebound demands; spread over the contact "
+         f"it is {fmt(mean_force, 3)} N on average, and a Hertz pulse peaks at about twice its mean"],
+        ["slip stages", "; ".join(PAPER_EXAMPLE["stages"]), "; ".join(slip) or "-",
+         ("the paper's three slip states all occur" if paper_stage_set <= seen else
+          f"missing: {', '.join(sorted(paper_stage_set - seen)) or '-'}") +
+         f"; friction works {fmt(abs(w_t), 2)} J against {fmt(w_n, 2)} J of normal work: the grains meet nearly mirrored "
+         "(the scatter of one repeat), so the sliding speed is small and stages change on small fluctuations"],
+        ["energy exchange", "rotational energy rises from zero while translational energy falls",
+         f"translational {fmt(d_trans * 1e6, 3)} uJ, rotational {fmt(d_rot * 1e6, 3)} uJ (both grains)",
+         "the same exchange: the eccentric tip contact turns translation into spin" if d_rot > 0 > d_trans else
+         "differs from the paper's"],
+        ["energetic COR (Eq. 30)", fmt(PAPER_EXAMPLE["energetic_cor"], 3), fmt(num(cor["energetic"]), 3),
+         "the paper's value is its fixed point F(e) = e; cordem's is the energetic COR of the collision that matches the "
+         "measured velocities, whose input COR is higher (EDEM's damping of two tip pairs with the clump masses)"],
+    ]
+    rep.text("Comparison with the paper's Section 4.1 (60 deg, 0.9 m/s), point by point:")
+    rep.table(["quantity", "paper", "cordem", "difference and why"], rows)
+
+
 def collision_figures(rep, collisions, example_name):
     rep.section("Example collision")
     example = next((c for c in collisions if c.name == example_name), None)
@@ -234,6 +282,7 @@ def collision_figures(rep, collisions, example_name):
           num((contact["duration_s"] or math.nan) * 1e6), num((contact["compression_s"] or math.nan) * 1e6),
           num(contact["peak_normal_force_N"])]],
     )
+    paper_section_4_1(rep, s)
     t = example.t_us()
     xlabel = "time from first contact (us)"
 
@@ -543,7 +592,8 @@ def verification_figures(rep, manifest):
     title = "Figs. 13-14: simulated against measured post-collision velocities"
     path = manifest.get("verification_table")
     if not path:
-        rep.absent(title, manifest.get("verification_note") or "no experiment data was given")
+        if not manifest.get("campaign", {}).get("measured_comparison"):  # else the measured calibration drew them
+            rep.absent(title, manifest.get("verification_note") or "no experiment data was given")
         return
     rows = read_csv(path)
     names = {q: (label, unit) for q, label, unit in QUANTITIES}
