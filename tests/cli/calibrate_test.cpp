@@ -244,3 +244,53 @@ TEST(CalibrateCli, ChangedInputInvalidatesTheJournalWithAClearMessage) {
 
 }  // namespace
 }  // namespace cordem::testing
+
+namespace cordem::testing {
+namespace {
+
+// The measured calibration with the DEM model at the paper's 60 deg / 0.9 m/s: its summary names the `cordem collide`
+// line of its verification, and that line must give back the campaign's energetic COR (issue 14 asks 0.005; the
+// same seeds make it the same bits) and the camera velocities of measured_comparison.csv.
+TEST(CalibrateCli, MeasuredCalibrationIsRerunByItsCollideCommand) {
+  const auto dir = scratch_dir("CalibrateCli.MeasuredRerun");
+  const auto c = write(dir / "conditions.csv",
+                       "impact_angle_deg,impact_velocity_m_s,kinematic_cor_mean,kinematic_cor_stdev\n60,0.9,0.438,0.039\n");
+  const auto r = run_cordem("calibrate --method measured --conditions " + c.string() +
+                            " --progress none --jobs 2 --out " + (dir / "out").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto summary = nlohmann::json::parse(slurp(dir / "out" / "summary.json"));
+  const auto& m = summary["conditions"][0]["measured"];
+  const std::string command = m["collide_command"].get<std::string>();
+  ASSERT_EQ(command.rfind("cordem ", 0), 0u) << command;
+  const auto rerun = run_cordem(command.substr(7) + " --json");
+  ASSERT_EQ(rerun.exit_code, 0) << rerun.err;
+  const auto j = nlohmann::json::parse(rerun.out);
+  EXPECT_NEAR(j["cor"]["energetic"]["mean"].get<double>(), m["energetic_cor"].get<double>(), 0.005);
+  EXPECT_EQ(j["cor"]["energetic"]["mean"].get<double>(), m["energetic_cor"].get<double>());
+  // The campaign compares mean magnitudes; V_X and w_Y keep one sign over these repeats, so |mean| is that.
+  std::istringstream rows(slurp(dir / "out" / "measured_comparison.csv"));
+  std::string line;
+  std::getline(rows, line);
+  int compared = 0;
+  while (std::getline(rows, line)) {
+    std::vector<std::string> f;
+    std::istringstream cells(line);
+    for (std::string cell; std::getline(cells, cell, ',');) f.push_back(cell);
+    ASSERT_EQ(f.size(), 10u) << line;
+    const std::string grain = "grain" + f[2];
+    const double simulated = std::stod(f[4]);
+    double rerun_value = std::nan("");
+    if (f[3] == "vx") rerun_value = std::abs(j["post"][grain]["v"]["mean"][0].get<double>());
+    if (f[3] == "vz") rerun_value = std::abs(j["post"][grain]["v"]["mean"][2].get<double>());
+    if (f[3] == "wy") rerun_value = std::abs(j["post"][grain]["w"]["mean"][1].get<double>());
+    if (f[3] == "vy") continue;  // the campaign averages |V_Y| per repeat, collide.json signed values
+    EXPECT_NEAR(rerun_value, simulated, 1e-9 * std::max(1.0, simulated)) << line;
+    ++compared;
+  }
+  EXPECT_EQ(compared, 6);
+  // 8 values of this condition; the paper's EDEM run reached 65 of 72 over all nine, cordem's campaign 69.
+  EXPECT_GE(m["values_inside"].get<int>(), 7);
+}
+
+}  // namespace
+}  // namespace cordem::testing
