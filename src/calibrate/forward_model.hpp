@@ -42,6 +42,8 @@ struct Evaluation {
   double pairs_max = kNaN;
   /// Grain-level damping ratio over the input's, impulse-weighted (scene::PairDamping::damping_scale_k).
   double damping_scale_k = kNaN;
+  /// Lever arm |r x n| of the contact normal about each grain's centre of mass, impulse-weighted, m.
+  double lever_arm_1 = kNaN, lever_arm_2 = kNaN;
 };
 
 /// Simulates one collision of `condition` with grain-grain input COR `input_cor`.

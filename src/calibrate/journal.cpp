@@ -50,6 +50,8 @@ template <class F>
 void for_each_optional_field(Evaluation& ev, F&& f) {
   f("pairs_max", ev.pairs_max);
   f("damping_scale_k", ev.damping_scale_k);
+  f("lever_arm_1", ev.lever_arm_1);
+  f("lever_arm_2", ev.lever_arm_2);
 }
 
 bool parse_number(const std::string& s, double& v) {

@@ -121,7 +121,8 @@ std::string trace_csv(const std::vector<ConditionResult>& results) {
   std::string out = io::csv_line({"impact_angle_deg", "impact_velocity_m_s", "stage", "input_cor", "repeat", "seed",
                                   "energetic", "energetic_direct_work", "kinematic", "kinematic_centroid", "kinetic",
                                   "v1x", "v1y", "v1z", "w1x", "w1y", "w1z", "v2x", "v2y", "v2z", "w2x", "w2y", "w2z",
-                                  "steps", "key", "model_variant", "pairs_max", "damping_scale_k"});
+                                  "steps", "key", "model_variant", "pairs_max", "damping_scale_k",
+                                  "lever_arm_1", "lever_arm_2"});
   for (const auto& r : results)
     for (const auto& s : r.stages)
       for (std::size_t i = 0; i < s.repeats.evaluations.size(); ++i) {
@@ -139,6 +140,8 @@ std::string trace_csv(const std::vector<ConditionResult>& results) {
         // Added after the first campaigns: at the end, so existing columns keep their positions.
         row.push_back(num(e.pairs_max));
         row.push_back(num(e.damping_scale_k));
+        row.push_back(num(e.lever_arm_1));
+        row.push_back(num(e.lever_arm_2));
         out += io::csv_line(row);
       }
   return out;

@@ -158,6 +158,8 @@ void run_collide(const CollideOptions& o) {
                   {"stages", scal([](const R& r) { return static_cast<double>(r.collision.stages.size()); })},
                   {"pairs_max", scal([](const R& r) { return static_cast<double>(r.max_pairs); })},
                   {"pairs_mean", scal([](const R& r) { return r.mean_pairs; })},
+                  {"lever_arm_1_m", scal([](const R& r) { return r.lever_arm[0]; })},
+                  {"lever_arm_2_m", scal([](const R& r) { return r.lever_arm[1]; })},
                   {"damping_scale_k", scal([](const R& r) { return r.damping_scale_k; })}};
   j["post"] = {{"grain1", {{"v", vec([](const R& r) { return r.post_v1; })}, {"w", vec([](const R& r) { return r.post_w1; })}}},
                {"grain2", {{"v", vec([](const R& r) { return r.post_v2; })}, {"w", vec([](const R& r) { return r.post_w2; })}}}};
@@ -198,6 +200,9 @@ void run_collide(const CollideOptions& o) {
   std::printf("%s", fmt::format("  element pairs: at most {}, impulse-weighted mean {}; damping scale k {} (rule {})\n",
                                 show_as(j["contact"]["pairs_max"], "{:.4g}"), show_as(j["contact"]["pairs_mean"], "{:.4g}"),
                                 show(j["contact"]["damping_scale_k"]), contact::to_string(config.damping)).c_str());
+  std::printf("%s", fmt::format("  lever arm of the contact normal: grain 1 {} m, grain 2 {} m\n",
+                                show_as(j["contact"]["lever_arm_1_m"], "{:.4g}"),
+                                show_as(j["contact"]["lever_arm_2_m"], "{:.4g}")).c_str());
   std::printf("%s", fmt::format("  {} steps, {:.3g} s simulated, {:.3g} s wall\n", steps, simulated, wall).c_str());
 }
 

@@ -71,6 +71,8 @@ class DemModel {
     e.steps = static_cast<std::int64_t>(r.steps);
     e.pairs_max = r.max_pairs;
     e.damping_scale_k = r.damping_scale_k;
+    e.lever_arm_1 = r.lever_arm[0];
+    e.lever_arm_2 = r.lever_arm[1];
     return e;
   }
 

@@ -283,6 +283,7 @@ struct PairState {
   int pairs = 0;
   double k = std::numeric_limits<double>::quiet_NaN();
   double normal_force = 0;
+  std::array<double, 2> lever{0, 0};
 };
 
 PairState pair_state(const integrate::World& world, double damping_ratio) {
@@ -313,6 +314,7 @@ PairState pair_state(const integrate::World& world, double damping_ratio) {
     body[i].mass = b.mass[i];
     body[i].inertia = b.space_inertia(i);
     body[i].lever = reduced.point - b.position[i];
+    out.lever[i] = body[i].lever.cross(reduced.normal).norm();
   }
   // n^T m n = 1/m_eff along the normal: the impulse-velocity matrix of Eq. 16-20, not the engine's own formula.
   const double mass = 1.0 / reduced.normal.dot(analysis::impulse_velocity_matrix(body[0], body[1]) * reduced.normal);
@@ -338,6 +340,7 @@ void PairDampingMeter::add_step(const integrate::World& world, double dt) {
   weight_ += w;
   weighted_pairs_ += w * p.pairs;
   weighted_k_ += w * p.k;
+  for (int i = 0; i < 2; ++i) weighted_lever_[i] += w * p.lever[i];
 }
 
 PairDamping PairDampingMeter::result() const {
@@ -346,6 +349,7 @@ PairDamping PairDampingMeter::result() const {
   if (weight_ > 0.0) {
     out.mean_pairs = weighted_pairs_ / weight_;
     out.damping_scale_k = weighted_k_ / weight_;  // NaN when beta = 0: no damping to scale
+    for (int i = 0; i < 2; ++i) out.lever_arm[i] = weighted_lever_[i] / weight_;
   }
   return out;
 }
@@ -547,6 +551,7 @@ CollisionTestResult finish_collision(integrate::World& world, const CollisionTes
   result.max_pairs = pairs.max_pairs;
   result.mean_pairs = pairs.mean_pairs;
   result.damping_scale_k = pairs.damping_scale_k;
+  result.lever_arm = pairs.lever_arm;
 
   analysis::AnalysisOptions options;
   options.friction_coefficient = config.materials.grain_static_friction;

@@ -9,6 +9,7 @@
 #include "geometry/clump_template.hpp"
 #include "integrate/world.hpp"
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <limits>
@@ -128,6 +129,9 @@ struct PairDamping {
   /// k = sum_k c_n,k / (2 sqrt(5/6) |beta| sqrt(S m_eff)), S = sum_k S_n,k, m_eff the two bodies' effective mass at
   /// the reduced contact point along its normal: the grain-level damping ratio over the input's. NaN for beta = 0.
   double damping_scale_k = std::numeric_limits<double>::quiet_NaN();
+  /// Lever arm of the contact normal about each grain's centre of mass, |r x n| (m), impulse-weighted: what turns
+  /// the normal impulse into spin (w_Y / dV_X = M h / I for a frictionless contact).
+  std::array<double, 2> lever_arm{std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
 };
 
 /// Accumulates PairDamping over the steps of a collision between bodies 0 and 1 of a world.
@@ -143,6 +147,7 @@ class PairDampingMeter {
   double damping_ratio_;
   int max_pairs_ = 0;
   double weight_ = 0, weighted_pairs_ = 0, weighted_k_ = 0;
+  std::array<double, 2> weighted_lever_{0, 0};
 };
 
 /// k of the current state of bodies 0 and 1 (PairDamping::damping_scale_k at one instant); NaN when they do not
@@ -162,6 +167,7 @@ struct CollisionTestResult {
   // Grain-grain element pairs and their damping, step by step over the collision (PairDamping).
   int max_pairs = 0;
   double mean_pairs = std::numeric_limits<double>::quiet_NaN();
+  std::array<double, 2> lever_arm{std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};  // PairDamping
   double damping_scale_k = std::numeric_limits<double>::quiet_NaN();
 };
 

@@ -94,9 +94,9 @@ TEST(TraceCsv, NewColumnsComeAfterEveryExistingOne) {
   EXPECT_EQ(header,
             "impact_angle_deg,impact_velocity_m_s,stage,input_cor,repeat,seed,energetic,energetic_direct_work,kinematic,"
             "kinematic_centroid,kinetic,v1x,v1y,v1z,w1x,w1y,w1z,v2x,v2y,v2z,w2x,w2y,w2z,steps,key,model_variant,"
-            "pairs_max,damping_scale_k");
+            "pairs_max,damping_scale_k,lever_arm_1,lever_arm_2");
   const std::string row = csv.substr(header.size() + 1);
-  EXPECT_NE(row.find(",154321,abc,,3,1.25"), std::string::npos) << row;
+  EXPECT_NE(row.find(",154321,abc,,3,1.25,,"), std::string::npos) << row;
 }
 
 TEST(Journal, ReopenedJournalFindsRecordedEntriesAndDropsTemporaries) {

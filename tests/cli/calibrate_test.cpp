@@ -92,14 +92,14 @@ TEST(CalibrateCli, DemDampingRuleEntersTheModelIdentityAndTheTrace) {
     std::istringstream in(slurp(out / "trace.csv"));
     std::string line;
     std::getline(in, line);
-    EXPECT_EQ(line.substr(line.rfind(",steps,key")), ",steps,key,model_variant,pairs_max,damping_scale_k");
+    EXPECT_EQ(line.substr(line.rfind(",steps,key")), ",steps,key,model_variant,pairs_max,damping_scale_k,lever_arm_1,lever_arm_2");
     std::set<std::string> found;
     while (std::getline(in, line)) {
       std::vector<std::string> fields;
       std::istringstream row(line);
       for (std::string f; std::getline(row, f, ',');) fields.push_back(f);
-      EXPECT_EQ(fields.size(), 28u) << line;
-      if (fields.size() == 28u) {
+      EXPECT_EQ(fields.size(), 30u) << line;
+      if (fields.size() == 30u) {
         found.insert(fields[24]);
         EXPECT_GE(std::stod(fields[26]), 1.0) << "pairs_max of a collision";
       }

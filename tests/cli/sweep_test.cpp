@@ -170,10 +170,16 @@ TEST(SweepCli, DampingRuleIsASweepParameterWithItsOwnColumns) {
   std::getline(in, header);
   std::getline(in, edem);
   std::getline(in, shared);
-  // The forward model's fields in journal order: the two pair fields come after steps.
-  EXPECT_EQ(header.substr(header.rfind(",steps")), ",steps,pairs_max,damping_scale_k");
+  // The forward model's fields in journal order: the pair fields and lever arms come after steps.
+  EXPECT_EQ(header.substr(header.rfind(",steps")), ",steps,pairs_max,damping_scale_k,lever_arm_1,lever_arm_2");
   EXPECT_EQ(header.substr(0, header.find(",energetic")), "point,repeat,seed,damping");
-  const auto last = [](const std::string& row) { return std::stod(row.substr(row.rfind(',') + 1)); };
+  // k is the third field from the end (the two lever arms follow it).
+  const auto last = [](const std::string& row) {
+    std::vector<std::string> f;
+    std::istringstream cells(row);
+    for (std::string c; std::getline(cells, c, ',');) f.push_back(c);
+    return std::stod(f.at(f.size() - 3));
+  };
   // One repeat is perturbed (seed 1), so the exact k differs from the unperturbed one; its size does not:
   // the body-mass rule over-damps the eccentric tip contact, the shared contact-point rule does not.
   EXPECT_GT(last(edem), 1.3) << edem;
