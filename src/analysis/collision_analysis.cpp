@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <utility>
 
 namespace cordem::analysis {
@@ -26,6 +27,12 @@ const char* to_string(SlipState slip) {
     case SlipState::reverse_deceleration: return "reverse_deceleration";
   }
   return "unknown";
+}
+
+const CorNote* CorFigures::note(std::string_view cor) const {
+  for (const CorNote& n : notes)
+    if (n.cor == cor) return &n;
+  return nullptr;
 }
 
 namespace {
@@ -118,6 +125,23 @@ double trapezoid(double t0, double f0, double t1, double f1) { return 0.5 * (f0 
 double cor_from_work(double compression, double restitution) {
   if (!(compression < 0.0) || restitution < 0.0) return kNaN;
   return std::sqrt(-restitution / compression);
+}
+
+// Why cor_from_work(compression, restitution) is NaN, in the order it tests; nothing when it has a value.
+std::optional<CorNote> work_note(const char* cor, const char* form, double compression, double restitution) {
+  if (!std::isfinite(compression) || !std::isfinite(restitution))
+    return CorNote{cor, "work_not_finite",
+                   fmt::format("{}: the work is not finite (compression {:.4g} J, restitution {:.4g} J)", form,
+                               compression, restitution)};
+  if (!(compression < 0.0))
+    return CorNote{cor, "compression_work_nonnegative",
+                   fmt::format("{}: the compression work is {:.4g} J, not negative, so -W_r/W_c has no meaning", form,
+                               compression)};
+  if (restitution < 0.0)
+    return CorNote{cor, "restitution_work_negative",
+                   fmt::format("{}: the restitution work is {:.4g} J, negative (compression {:.4g} J), so the square "
+                               "root of -W_r/W_c is not real", form, restitution, compression)};
+  return std::nullopt;
 }
 
 /// Eq. 30 for one stage: W_m = (v_m^2 - (v_{m-1} + B dt)^2) / (2 C_m); with the split at v_cz = 0 used for the
@@ -345,6 +369,10 @@ CollisionResult analyze_episode(const CollisionRecord& record, const Episode& ep
   double impulse[2] = {0, 0};
   Vec3 impulse_vec = Vec3::Zero();
   int fallback = 0;
+  // What makes Eq. 30 give a restitution work of the wrong sign, for the note: stages whose sliding-ratio C_m
+  // is not positive (Eq. 27 with a large f_s and an eccentric contact), and stages in which v_cz falls while
+  // the contact acts (a damped force that pulls before separation), each counted per phase.
+  int stages_in_phase[2] = {0, 0}, c_nonpositive[2] = {0, 0}, vcz_falling = 0;
   for (std::size_t k = 1; k < n; ++k) {
     const Frame& a = fr[k - 1];
     const Frame& b = fr[k];
@@ -376,6 +404,11 @@ CollisionResult analyze_episode(const CollisionRecord& record, const Episode& ep
     const double bz = options.include_velocity_term ? b.b.dot(b.z) : 0.0;
     const bool no_force = !a.in_contact && !b.in_contact;
     const int phase = k < c ? 0 : 1;
+    if (!no_force) {
+      ++stages_in_phase[phase];
+      if (!(c_slide > 0.0)) ++c_nonpositive[phase];
+      if (k > c && b.vcz < a.vcz) ++vcz_falling;
+    }
     auto add = [&](double* acc, const StageWork& w) {
       if (no_force) return;
       if (k == c) {
@@ -420,11 +453,42 @@ CollisionResult analyze_episode(const CollisionRecord& record, const Episode& ep
   res.cor.energetic_direct_work = cor_from_work(w_dir[0], w_dir[1]);
   res.cor.energetic_recorded_ratio = cor_from_work(w_rec[0], w_rec[1]);
   res.cor.energetic_pair_sum = cor_from_work(w_pair[0], w_pair[1]);
-  res.cor.energetic_b_effect = std::abs(res.cor.energetic - cor_from_work(w_nob[0], w_nob[1]));
-  if (!std::isfinite(res.cor.energetic)) res.notes.push_back("Eq. 31 has no real value (restitution work negative)");
+  const double energetic_without_b = cor_from_work(w_nob[0], w_nob[1]);
+  res.cor.energetic_b_effect = std::abs(res.cor.energetic - energetic_without_b);
+  // Every figure that has no value says why (issue 14: no silent empty values); the others stand regardless.
+  if (auto note = work_note("energetic", "Eq. 30 with the sliding ratio", w_paper[0], w_paper[1])) {
+    for (int p = 0; p < 2; ++p) {
+      const char* phase_name = p == 0 ? "compression" : "restitution";
+      if (c_nonpositive[p] > 0)
+        note->text += fmt::format("; C_m <= 0 in {} of {} {} stages", c_nonpositive[p], stages_in_phase[p], phase_name);
+    }
+    if (vcz_falling > 0)
+      note->text += fmt::format("; v_cz falls in {} of {} restitution stages (the contact force pulls before "
+                                "separation)", vcz_falling, stages_in_phase[1]);
+    note->text += std::isfinite(res.cor.energetic_direct_work)
+                      ? fmt::format("; the direct work integral gives {:.4f}", res.cor.energetic_direct_work)
+                      : std::string("; the direct work integral has no value either");
+    res.cor.notes.push_back(std::move(*note));
+  }
+  if (auto note = work_note("energetic_direct_work", "direct work integral", w_dir[0], w_dir[1]))
+    res.cor.notes.push_back(std::move(*note));
+  if (auto note = work_note("energetic_recorded_ratio", "Eq. 30 with the recorded force ratio", w_rec[0], w_rec[1]))
+    res.cor.notes.push_back(std::move(*note));
+  if (auto note = work_note("energetic_pair_sum", "sum of the pair normal works", w_pair[0], w_pair[1]))
+    res.cor.notes.push_back(std::move(*note));
+  if (std::isnan(res.cor.energetic_b_effect)) {
+    const auto without_b = work_note("energetic_b_effect", "Eq. 30 with B = 0", w_nob[0], w_nob[1]);
+    res.cor.notes.push_back(std::isfinite(res.cor.energetic) && without_b
+                                ? *without_b
+                                : CorNote{"energetic_b_effect", "energetic_not_formed",
+                                          "the paper's energetic COR has no value, so neither has the effect of B on it"});
+  }
   res.contact.compression_impulse = impulse[0];
   res.contact.normal_impulse = impulse[0] + impulse[1];
   res.cor.kinetic = impulse[0] > 0.0 ? impulse[1] / impulse[0] : kNaN;
+  if (!(impulse[0] > 0.0))
+    res.cor.notes.push_back({"kinetic", "compression_impulse_nonpositive",
+                             fmt::format("the compression normal impulse p_c is {:.4g} N s, not positive", impulse[0])});
   res.contact.approach_velocity = v0;
   res.contact.separation_velocity = fr[n - 1].vcz;
   res.cor.kinematic = -fr[n - 1].vcz / v0;
@@ -433,6 +497,11 @@ CollisionResult analyze_episode(const CollisionRecord& record, const Episode& ep
   const double vn0 = (samples[i0].body[0].velocity - samples[i0].body[1].velocity).dot(nd);
   const double vn1 = (samples[i1].body[0].velocity - samples[i1].body[1].velocity).dot(nd);
   res.cor.kinematic_centroid = vn0 != 0.0 ? -vn1 / vn0 : kNaN;
+  if (vn0 == 0.0)
+    res.cor.notes.push_back({"kinematic_centroid", "no_centroid_approach",
+                             "the centroids do not approach along the normal impulse before contact"});
+  for (const CorNote& note : res.cor.notes)
+    res.notes.push_back(fmt::format("{} has no value ({}): {}", note.cor, note.code, note.text));
 
   // Contact start and end: where the overlap extrapolates to zero between samples, else half way.
   const std::size_t kf = contact_idx.front();

@@ -10,6 +10,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace cordem::analysis {
@@ -82,6 +83,13 @@ struct Stage {
   std::array<StageBodyEnergy, 2> body;
 };
 
+/// Why a COR of CorFigures has no value (NaN); docs/analysis.md lists the codes.
+struct CorNote {
+  std::string cor;   // the CorFigures field, e.g. "energetic"
+  std::string code;  // machine-readable reason, e.g. "restitution_work_negative"
+  std::string text;  // the same in words, with the numbers
+};
+
 struct CorFigures {
   double energetic = 0.0;               // Eq. 30-31, Coulomb sliding ratio (the paper's)
   double energetic_direct_work = 0.0;   // sqrt(-W_r/W_c) from the trapezoid of F_z v_cz dt
@@ -91,6 +99,9 @@ struct CorFigures {
   double kinematic = 0.0;               // -v_cz(end)/v_cz(start) at the contact point
   double kinematic_centroid = 0.0;      // -(V1-V2)_after.n / (V1-V2)_before.n, n = normal impulse direction
   double energetic_b_effect = 0.0;      // |e_E - e_E(B = 0)|
+  std::vector<CorNote> notes;           // one for each figure above that is NaN
+  /// The note of figure `cor` ("energetic", ...), or nullptr when it has a value.
+  const CorNote* note(std::string_view cor) const;
 };
 
 struct WorkFigures {  // J; compression < 0, restitution > 0

@@ -35,6 +35,12 @@ nlohmann::json to_json(const CollisionResult& r) {
               {"kinetic", num(r.cor.kinetic)},
               {"kinematic", num(r.cor.kinematic)},
               {"kinematic_centroid", num(r.cor.kinematic_centroid)}};
+  // The paper's figure gets its reason beside it; every figure without a value is listed with its reason.
+  const CorNote* energetic_note = r.cor.note("energetic");
+  j["cor"]["energetic_note"] = energetic_note ? nlohmann::json(energetic_note->code) : nlohmann::json(nullptr);
+  j["cor"]["energetic_note_text"] = energetic_note ? nlohmann::json(energetic_note->text) : nlohmann::json(nullptr);
+  j["cor"]["notes"] = nlohmann::json::array();
+  for (const CorNote& n : r.cor.notes) j["cor"]["notes"].push_back({{"cor", n.cor}, {"code", n.code}, {"text", n.text}});
   j["work"] = {{"paper_compression_J", num(r.work.paper_compression)},
                {"paper_restitution_J", num(r.work.paper_restitution)},
                {"direct_compression_J", num(r.work.direct_compression)},
@@ -86,15 +92,21 @@ std::string format_table(const CollisionResult& r) {
   };
   out += fmt::format("collision of bodies {} and {} (samples {}..{})\n", r.body_ids[0], r.body_ids[1], r.first_sample,
                      r.last_sample);
+  // A figure without a value shows its reason's code where the number would be (the words are in the notes).
+  auto cor_line = [&](const std::string& name, double v, const char* field) {
+    const CorNote* note = r.cor.note(field);
+    if (std::isfinite(v) || !note) return line(name, v, "");
+    out += fmt::format("  {:<34} {:>14} ({})\n", name, "no value", note->code);
+  };
   out += " coefficients of restitution\n";
-  line("energetic (Eq. 31, sliding ratio)", r.cor.energetic, "");
-  line("energetic, direct work integral", r.cor.energetic_direct_work, "");
-  line("energetic, recorded force ratio", r.cor.energetic_recorded_ratio, "");
-  line("energetic, per-pair normal work", r.cor.energetic_pair_sum, "");
-  line("kinetic (p_f - p_c)/p_c", r.cor.kinetic, "");
-  line("kinematic at contact point", r.cor.kinematic, "");
-  line("kinematic of centroids", r.cor.kinematic_centroid, "");
-  line("effect of B on energetic", r.cor.energetic_b_effect, "");
+  cor_line("energetic (Eq. 31, sliding ratio)", r.cor.energetic, "energetic");
+  cor_line("energetic, direct work integral", r.cor.energetic_direct_work, "energetic_direct_work");
+  cor_line("energetic, recorded force ratio", r.cor.energetic_recorded_ratio, "energetic_recorded_ratio");
+  cor_line("energetic, per-pair normal work", r.cor.energetic_pair_sum, "energetic_pair_sum");
+  cor_line("kinetic (p_f - p_c)/p_c", r.cor.kinetic, "kinetic");
+  cor_line("kinematic at contact point", r.cor.kinematic, "kinematic");
+  cor_line("kinematic of centroids", r.cor.kinematic_centroid, "kinematic_centroid");
+  cor_line("effect of B on energetic", r.cor.energetic_b_effect, "energetic_b_effect");
   out += " normal work (compression / restitution)\n";
   out += fmt::format("  {:<34} {:>14.6g} {:>14.6g} J\n", "Eq. 30", r.work.paper_compression, r.work.paper_restitution);
   out += fmt::format("  {:<34} {:>14.6g} {:>14.6g} J\n", "direct", r.work.direct_compression, r.work.direct_restitution);

@@ -8,16 +8,24 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace cordem::calibrate {
 
 namespace {
 
+// Mean over the drawn repeats that have a value (the campaign's valid-repeat rule); NaN if none has.
 double resampled_mean(const std::vector<double>& values, const std::vector<int>& idx) {
   double sum = 0.0;
-  for (int i : idx) sum += values[static_cast<std::size_t>(i)];
-  return sum / static_cast<double>(idx.size());
+  int valid = 0;
+  for (int i : idx) {
+    const double v = values[static_cast<std::size_t>(i)];
+    if (!std::isfinite(v)) continue;
+    sum += v;
+    ++valid;
+  }
+  return valid > 0 ? sum / static_cast<double>(valid) : std::numeric_limits<double>::quiet_NaN();
 }
 
 double quantile_sorted(const std::vector<double>& sorted, double p) {
@@ -59,11 +67,18 @@ BootstrapInterval bootstrap_sweep(const std::vector<RepeatedPoint>& sweep, doubl
                                   std::uint64_t seed, double level) {
   if (!usable(sweep, estimate) || count <= 0) return {};
   const int repeats = static_cast<int>(sweep.front().values.size());
-  std::vector<double> x, y(sweep.size()), roots_found;
-  for (const auto& p : sweep) x.push_back(p.input);
+  std::vector<double> x, y, roots_found;
   int failed = 0;
   for (const auto& idx : draw_resamples(repeats, count, seed)) {
-    for (std::size_t j = 0; j < sweep.size(); ++j) y[j] = resampled_mean(sweep[j].values, idx);
+    // An input whose drawn repeats all lack a value leaves this resample's fit, as in the estimate's.
+    x.clear();
+    y.clear();
+    for (const auto& p : sweep) {
+      const double m = resampled_mean(p.values, idx);
+      if (!std::isfinite(m)) continue;
+      x.push_back(p.input);
+      y.push_back(m);
+    }
     try {
       const auto roots = quadratic_fixed_points(fit_quadratic(x, y).k);
       if (roots.empty()) {
@@ -76,6 +91,8 @@ BootstrapInterval bootstrap_sweep(const std::vector<RepeatedPoint>& sweep, doubl
       roots_found.push_back(best);
     } catch (const std::domain_error&) {
       ++failed;
+    } catch (const std::invalid_argument&) {
+      ++failed;  // fewer than 3 inputs with a value in this resample
     }
   }
   return percentile_interval(std::move(roots_found), count, failed, level);
@@ -87,13 +104,21 @@ BootstrapInterval bootstrap_points(const std::vector<RepeatedPoint>& points, dou
   std::vector<RepeatedPoint> sorted = points;
   std::sort(sorted.begin(), sorted.end(), [](const auto& a, const auto& b) { return a.input < b.input; });
   const int repeats = static_cast<int>(sorted.front().values.size());
-  std::vector<double> g(sorted.size()), roots_found;
+  std::vector<double> g, e, roots_found;
   int failed = 0;
   for (const auto& idx : draw_resamples(repeats, count, seed)) {
-    for (std::size_t j = 0; j < sorted.size(); ++j) g[j] = resampled_mean(sorted[j].values, idx) - sorted[j].input;
+    // Inputs whose drawn repeats all lack a value drop out; the sign changes are read across the rest.
+    g.clear();
+    e.clear();
+    for (const auto& p : sorted) {
+      const double m = resampled_mean(p.values, idx);
+      if (!std::isfinite(m)) continue;
+      g.push_back(m - p.input);
+      e.push_back(p.input);
+    }
     double best = std::numeric_limits<double>::quiet_NaN();
-    for (std::size_t j = 0; j + 1 < sorted.size(); ++j) {
-      const double e0 = sorted[j].input, e1 = sorted[j + 1].input;
+    for (std::size_t j = 0; j + 1 < g.size(); ++j) {
+      const double e0 = e[j], e1 = e[j + 1];
       double root;
       if (g[j] == 0.0)
         root = e0;
@@ -103,8 +128,9 @@ BootstrapInterval bootstrap_points(const std::vector<RepeatedPoint>& points, dou
         continue;
       if (!std::isfinite(best) || std::abs(root - estimate) < std::abs(best - estimate)) best = root;
     }
-    if (g.back() == 0.0 && (!std::isfinite(best) || std::abs(sorted.back().input - estimate) < std::abs(best - estimate)))
-      best = sorted.back().input;
+    if (!g.empty() && g.back() == 0.0 &&
+        (!std::isfinite(best) || std::abs(e.back() - estimate) < std::abs(best - estimate)))
+      best = e.back();
     if (std::isfinite(best))
       roots_found.push_back(best);
     else

@@ -15,6 +15,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -53,10 +54,78 @@ struct StageLog {
   }
 };
 
+// "0.1234 (restitution_work_negative)": an input without a valid repeat and why, for messages.
+std::string no_value_label(const StageResult& s, CorDefinition cor) {
+  InvalidRepeats inv = invalid_repeats({s}, cor);
+  return fmt::format("{:.4f} ({})", s.input_cor, inv.most_common().empty() ? "no reason given" : inv.most_common());
+}
+
+// Appends a sentence to a condition's message.
+void append(std::string& message, const std::string& sentence) {
+  if (sentence.empty()) return;
+  message += (message.empty() ? "" : "; ") + sentence;
+}
+
+// F(e) - e over every input the paper method evaluated, and what its signs say (issue 14 item 4).
+UnitIntervalDiagnosis diagnose_unit_interval(const std::vector<StageResult>& stages, CorDefinition cor) {
+  UnitIntervalDiagnosis d;
+  std::map<double, const StageResult*> by_input;  // an input requested twice has the same repeats
+  for (const auto& s : stages) by_input.emplace(s.input_cor, &s);
+  int above = 0, below = 0;
+  std::vector<std::string> within, missing;
+  for (const auto& [input, s] : by_input) {
+    d.points.push_back({input, mean_sd(targets(s->repeats, cor))});
+    const double g = d.points.back().f.mean - input;
+    if (!std::isfinite(g)) missing.push_back(no_value_label(*s, cor));
+    else if (g > kDiagnosisTolerance) ++above;
+    else if (g < -kDiagnosisTolerance) ++below;
+    else within.push_back(fmt::format("{:.4f}", input));
+  }
+  d.sign_change = above > 0 && below > 0;
+  const auto f_at = [&](double e) {
+    for (const auto& p : d.points)
+      if (p.input == e) return std::isfinite(p.f.mean) ? fmt::format("F({:g}) = {:.4f}", e, p.f.mean)
+                                                       : fmt::format("F({:g}) has no value", e);
+    return std::string();
+  };
+  const std::string ends = fmt::format("{}, {}", f_at(kDiagnoseLow), f_at(kDiagnoseHigh));
+  const std::size_t valued = d.points.size() - missing.size();
+  if (d.sign_change) {
+    // The crossing nearest below: the first valued neighbours with opposite signs.
+    std::string where;
+    const UnitIntervalDiagnosis::Point* last = nullptr;
+    for (const auto& p : d.points) {
+      const double g = p.f.mean - p.input;
+      if (!std::isfinite(g) || std::abs(g) <= kDiagnosisTolerance) continue;
+      if (last && (g > 0) != (last->f.mean - last->input > 0) && where.empty())
+        where = fmt::format("between e = {:.4f} and {:.4f}", last->input, p.input);
+      last = &p;
+    }
+    d.sentence = fmt::format("F(e) - e changes sign over (0, 1], {}, so F(e) = e somewhere there ({})", where, ends);
+  } else if (above + below == 0) {
+    d.sentence = valued == 0 ? "F(e) has no valid value at any evaluated input, so the sign of F(e) - e is unknown"
+                             : fmt::format("F(e) = e within {} at every evaluated input with a value ({})",
+                                           kDiagnosisTolerance, ends);
+  } else {
+    d.sentence = below > 0 ? "F(e) - e does not change sign over (0, 1]: F < e everywhere (the grain-level contact "
+                             "is damped more than the input says)"
+                           : "F(e) - e does not change sign over (0, 1]: F > e everywhere (the grain-level contact "
+                             "is damped less than the input says)";
+    d.sentence += fmt::format("; F(e) - e is {} beyond {} at {} of the {} inputs evaluated from {:.4f} to {:.4f} ({})",
+                              below > 0 ? "negative" : "positive", kDiagnosisTolerance, above + below, d.points.size(),
+                              d.points.front().input, d.points.back().input, ends);
+    if (!within.empty())
+      d.sentence += fmt::format("; within {} of e at e = {}", kDiagnosisTolerance, fmt::join(within, ", "));
+  }
+  if (!missing.empty()) d.sentence += fmt::format("; no valid repeat at e = {}", fmt::join(missing, ", "));
+  return d;
+}
+
 void paper_method(ConditionResult& result, const MethodOptions& options, StageLog& log, std::uint64_t bootstrap_seed) {
   const Condition& c = result.condition;
   Interval range = initial_range(c.kinematic_cor_mean);
   bool kinematic_done = false;
+  std::vector<std::string> remarks;  // what the valid-repeat rule changed, for the message
   for (int it = 1; it <= options.golden_iterations; ++it) {
     const GoldenPoints pts = golden_points(range);
     std::vector<StageRequest> batch;
@@ -71,9 +140,13 @@ void paper_method(ConditionResult& result, const MethodOptions& options, StageLo
     g.iteration = it;
     g.range = range;
     g.points = pts;
-    g.f_a = mean_of(targets(sets[off], options.cor));
-    g.f_b = mean_of(targets(sets[off + 1], options.cor));
+    g.f_a = mean_sd(targets(sets[off], options.cor)).mean;
+    g.f_b = mean_sd(targets(sets[off + 1], options.cor)).mean;
     g.next = golden_next(range, pts, g.f_a, g.f_b);
+    for (const auto& [f, k] : {std::pair{g.f_a, off}, std::pair{g.f_b, off + 1}})
+      if (std::isnan(f))
+        remarks.push_back(fmt::format("golden iteration {}: no valid repeat at {}, which counts as the point "
+                                      "farther from a fixed point", it, no_value_label(result.stages[result.stages.size() - sets.size() + k], options.cor)));
     result.golden.push_back(g);
     range = g.next;
   }
@@ -89,27 +162,59 @@ void paper_method(ConditionResult& result, const MethodOptions& options, StageLo
     sweep.push_back({fmt::format("sweep_{}", j + 1), e});
   }
   const auto sets = log.run(sweep);
+  const std::size_t first_sweep_stage = result.stages.size() - sets.size() + off;
+  // The fit uses the mean of each input's valid repeats; an input with none is left out and named.
+  std::vector<int> included;
+  std::vector<std::string> excluded;
+  for (int j = 0; j < k; ++j) {
+    if (mean_sd(targets(sets[off + static_cast<std::size_t>(j)], options.cor)).valid > 0)
+      included.push_back(j);
+    else
+      excluded.push_back(no_value_label(result.stages[first_sweep_stage + static_cast<std::size_t>(j)], options.cor));
+  }
+  const int fitted = static_cast<int>(included.size());
   std::vector<double> x, y;
   std::vector<RepeatedPoint> points;
   double mean_square_se = 0.0;
-  for (int j = 0; j < k; ++j) {
+  for (int j : included) {
     const auto& set = sets[off + static_cast<std::size_t>(j)];
     const auto values = targets(set, options.cor);
-    x.push_back(sweep[off + static_cast<std::size_t>(j)].input_cor);
-    y.push_back(mean_of(values));
-    points.push_back({x.back(), values});
     const MeanSd ms = mean_sd(values);
-    if (std::isfinite(ms.sd)) mean_square_se += ms.sd * ms.sd / static_cast<double>(values.size()) / k;
+    x.push_back(sweep[off + static_cast<std::size_t>(j)].input_cor);
+    y.push_back(ms.mean);
+    points.push_back({x.back(), values});
+    if (std::isfinite(ms.sd)) mean_square_se += ms.sd * ms.sd / static_cast<double>(ms.valid) / fitted;
   }
-  result.fit = fit_quadratic(x, y);
-  const FixedPointReport report = fixed_points_in_range(*result.fit, range, std::sqrt(mean_square_se));
-  result.status = report.status;
-  result.value = report.value;
-  result.message = report.message;
-  result.roots = report.roots;
-  result.roots_in_range = report.roots_in_range;
-  result.ci = bootstrap_sweep(points, result.value, options.bootstrap_resamples, bootstrap_seed, options.confidence);
+  if (!excluded.empty())
+    remarks.push_back(fmt::format("{} of the {} sweep inputs have no valid repeat and are left out of the fit: {}",
+                                  excluded.size(), k, fmt::join(excluded, ", ")));
+  if (std::set<double>(x.begin(), x.end()).size() < 3) {
+    result.status = CalibrationStatus::too_few_valid_inputs;
+    result.message = fmt::format("no quadratic fitted: it needs 3 sweep inputs with a valid repeat, and {} of {} have one",
+                                 fitted, k);
+  } else {
+    result.fit = fit_quadratic(x, y);
+    const FixedPointReport report = fixed_points_in_range(*result.fit, range, std::sqrt(mean_square_se));
+    result.status = report.status;
+    result.value = report.value;
+    result.message = report.message;
+    result.roots = report.roots;
+    result.roots_in_range = report.roots_in_range;
+    result.ci = bootstrap_sweep(points, result.value, options.bootstrap_resamples, bootstrap_seed, options.confidence);
+  }
+  for (const auto& r : remarks) append(result.message, r);
+  if (result.status != CalibrationStatus::ok && result.status != CalibrationStatus::multiple_fixed_points) {
+    // No fixed point: whether F(e) - e changes sign anywhere in (0, 1] says whether one exists at all.
+    log.run({{"diagnose_low", kDiagnoseLow}, {"diagnose_high", kDiagnoseHigh}});
+    result.diagnosis = diagnose_unit_interval(result.stages, options.cor);
+    append(result.message, result.diagnosis->sentence);
+  }
 }
+
+// Thrown by the robust method's g when an input has no valid repeat: the bracket cannot use it.
+struct NoValidRepeat {
+  std::string label;
+};
 
 void robust_method(ConditionResult& result, const MethodOptions& options, StageLog& log, std::uint64_t bootstrap_seed) {
   const Condition& c = result.condition;
@@ -130,11 +235,22 @@ void robust_method(ConditionResult& result, const MethodOptions& options, StageL
       std::vector<double> diff;
       for (double v : values) diff.push_back(v - inputs[i]);
       const MeanSd ms = mean_sd(diff);
-      out.push_back({ms.mean, std::isfinite(ms.sd) ? ms.sd / std::sqrt(static_cast<double>(diff.size())) : 0.0});
+      if (ms.valid == 0)
+        throw NoValidRepeat{no_value_label(result.stages[result.stages.size() - sets.size() + off + i], options.cor)};
+      out.push_back({ms.mean, std::isfinite(ms.sd) ? ms.sd / std::sqrt(static_cast<double>(ms.valid)) : 0.0});
     }
     return out;
   };
-  RobustResult r = find_fixed_point(initial_range(c.kinematic_cor_mean), g, options.robust);
+  RobustResult r;
+  try {
+    r = find_fixed_point(initial_range(c.kinematic_cor_mean), g, options.robust);
+  } catch (const NoValidRepeat& e) {
+    result.status = CalibrationStatus::too_few_valid_inputs;
+    result.message = fmt::format("the search stopped: no valid repeat at input {}, so F(e) - e has no value there "
+                                 "to bracket a root with", e.label);
+    result.range = Interval{std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+    return;
+  }
   result.status = r.status;
   result.value = r.value;
   result.message = r.message;
@@ -180,14 +296,37 @@ double target_value(const Evaluation& ev, CorDefinition c) {
   return c == CorDefinition::energetic ? ev.energetic : ev.energetic_direct_work;
 }
 
-MeanSd mean_sd(const std::vector<double>& values) {
+MeanSd mean_sd(const std::vector<double>& all) {
   MeanSd out;
+  std::vector<double> values;
+  for (double v : all)
+    if (std::isfinite(v)) values.push_back(v);
+  out.valid = static_cast<int>(values.size());
   if (values.empty()) return out;
   out.mean = mean_of(values);
   if (values.size() < 2) return out;
   double ss = 0.0;
   for (double v : values) ss += (v - out.mean) * (v - out.mean);
   out.sd = std::sqrt(ss / static_cast<double>(values.size() - 1));
+  return out;
+}
+
+InvalidRepeats invalid_repeats(const std::vector<StageResult>& stages, CorDefinition cor) {
+  InvalidRepeats out;
+  std::set<std::pair<double, std::size_t>> seen;
+  std::map<std::string, int> count;
+  for (const auto& s : stages)
+    for (std::size_t r = 0; r < s.repeats.evaluations.size(); ++r) {
+      if (!seen.insert({s.input_cor, r}).second) continue;
+      ++out.total;
+      const Evaluation& ev = s.repeats.evaluations[r];
+      if (std::isfinite(target_value(ev, cor))) continue;
+      ++out.invalid;
+      const std::string code = cor_note_code(ev, to_string(cor));
+      ++count[code.empty() ? "no_reason_given" : code];
+    }
+  out.reasons.assign(count.begin(), count.end());
+  std::stable_sort(out.reasons.begin(), out.reasons.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
   return out;
 }
 
@@ -214,12 +353,17 @@ ConditionResult calibrate_condition(const Condition& condition, const MethodOpti
   else
     robust_method(result, options, log, bootstrap_seed);
   if (std::isfinite(result.value)) log.run({{"calibrated_input", result.value}});
+  const InvalidRepeats inv = invalid_repeats(result.stages, options.cor);
+  if (inv.invalid > 0)
+    append(result.message, fmt::format("{} of {} simulations have no {} COR (most common reason: {}); means use the "
+                                       "valid repeats", inv.invalid, inv.total, to_string(options.cor), inv.most_common()));
   return result;
 }
 
 long planned_simulations(const MethodOptions& o) {
   const long per_point = o.repeats;
-  if (o.method == Method::paper) return per_point * (1 + 2L * o.golden_iterations + o.sweep_points + 1);
+  // Either the calibrated input (a fixed point) or the two diagnosis inputs (none).
+  if (o.method == Method::paper) return per_point * (1 + 2L * o.golden_iterations + o.sweep_points + 2);
   return per_point * (1 + 2 + 6 + 1);  // kinematic, start, ~6 steps, verification
 }
 
@@ -335,8 +479,9 @@ CampaignRun run_campaign(const CampaignInputs& inputs, const CampaignOptions& op
         for (std::size_t q = 0; q < requests.size(); ++q)
           for (int r = 0; r < m.repeats; ++r) {
             const std::size_t idx = q * static_cast<std::size_t>(m.repeats) + static_cast<std::size_t>(r);
-            const auto ev = parse_evaluation(texts[idx]);
+            auto ev = parse_evaluation(texts[idx]);
             if (!ev) throw std::runtime_error(fmt::format("incomplete result for {}", sims[idx].label));
+            complete_cor_note(*ev);  // no empty COR in trace.csv without a reason in its row
             out[q].evaluations.push_back(*ev);
             out[q].seeds.push_back(repeat_seed(options.seed, c, r));
             out[q].keys.push_back(sims[idx].key);

@@ -17,6 +17,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace cordem::calibrate {
@@ -72,12 +73,42 @@ struct GoldenIteration {
   Interval next;
 };
 
-/// Mean and sample standard deviation (NaN for fewer than 2 values).
+/// Mean and sample standard deviation of the valid (finite) values, and how many there were: a
+/// repeat whose COR has no value is left out, not allowed to blank the mean of the others. The
+/// mean is NaN without a valid value, the sd with fewer than 2.
 struct MeanSd {
   double mean = std::numeric_limits<double>::quiet_NaN();
   double sd = std::numeric_limits<double>::quiet_NaN();
+  int valid = 0;
 };
 MeanSd mean_sd(const std::vector<double>& values);
+
+/// Repeats whose target COR has no value, over distinct (input, repeat) simulations, with the
+/// reasons their cor_note gives, most frequent first (ties by name).
+struct InvalidRepeats {
+  int invalid = 0;
+  int total = 0;
+  std::vector<std::pair<std::string, int>> reasons;
+  std::string most_common() const { return reasons.empty() ? std::string() : reasons.front().first; }
+};
+InvalidRepeats invalid_repeats(const std::vector<StageResult>& stages, CorDefinition cor);
+
+/// The paper method's check when it finds no fixed point: F(e) - e at every evaluated input
+/// (the search's, the kinematic input's and two near the ends of (0, 1]), sorted by input.
+struct UnitIntervalDiagnosis {
+  struct Point {
+    double input = 0.0;
+    MeanSd f;  ///< the target COR over the valid repeats
+  };
+  std::vector<Point> points;
+  bool sign_change = false;  ///< F(e) - e beyond the tolerance with both signs
+  std::string sentence;      ///< what it shows, appended to the condition's message
+};
+/// |F(e) - e| below this counts as neither sign: the paper's three decimals, and F(1) = 1 of an
+/// undamped contact must not read as a sign change.
+inline constexpr double kDiagnosisTolerance = 1e-3;
+/// Inputs of the diagnosis requests `diagnose_low` and `diagnose_high`.
+inline constexpr double kDiagnoseLow = 0.05, kDiagnoseHigh = 1.0;
 
 struct ConditionResult {
   Condition condition;
@@ -92,6 +123,7 @@ struct ConditionResult {
   std::vector<GoldenIteration> golden;
   std::vector<RobustStep> robust_steps;
   std::vector<StageResult> stages;  ///< every simulated input, in request order
+  std::optional<UnitIntervalDiagnosis> diagnosis;  ///< paper method without a fixed point only
   /// Simulations of this condition (distinct input and repeat pairs).
   long simulations() const;
   const StageResult* stage(std::string_view name) const;

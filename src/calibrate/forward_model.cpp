@@ -8,6 +8,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
 #include <map>
 #include <mutex>
 #include <stdexcept>
@@ -34,6 +36,33 @@ Registry& registry() {
 }
 
 }  // namespace
+
+double evaluation_cor(const Evaluation& ev, std::string_view cor) {
+  if (cor == "energetic") return ev.energetic;
+  if (cor == "energetic_direct_work") return ev.energetic_direct_work;
+  if (cor == "kinematic") return ev.kinematic;
+  if (cor == "kinematic_centroid") return ev.kinematic_centroid;
+  if (cor == "kinetic") return ev.kinetic;
+  throw std::logic_error(fmt::format("evaluation_cor: no COR field '{}'", cor));
+}
+
+std::string cor_note_code(const Evaluation& ev, std::string_view cor) {
+  const std::string_view note = ev.cor_note;
+  for (std::size_t pos = 0; pos < note.size();) {
+    const std::size_t end = std::min(note.find("; ", pos), note.size());
+    const std::string_view item = note.substr(pos, end - pos);
+    const std::size_t colon = item.find(": ");
+    if (colon != std::string_view::npos && item.substr(0, colon) == cor) return std::string(item.substr(colon + 2));
+    pos = end + 2;
+  }
+  return {};
+}
+
+void complete_cor_note(Evaluation& ev) {
+  for (const char* cor : kEvaluationCors)
+    if (std::isnan(evaluation_cor(ev, cor)) && cor_note_code(ev, cor).empty())
+      ev.cor_note += fmt::format("{}{}: no_reason_given", ev.cor_note.empty() ? "" : "; ", cor);
+}
 
 void register_forward_model(const std::string& name, ForwardModelFactory factory) {
   auto& r = registry();

@@ -9,6 +9,7 @@
 #include <functional>
 #include <limits>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace cordem::calibrate {
@@ -35,7 +36,21 @@ struct Evaluation {
   std::array<double, 3> v2{kNaN, kNaN, kNaN};
   std::array<double, 3> w2{kNaN, kNaN, kNaN};
   std::int64_t steps = 0;               ///< time steps simulated (for cost accounting)
+  /// Why a COR above is NaN: "<field>: <code>" per such COR, joined by "; " (e.g. "energetic:
+  /// restitution_work_negative"; the codes are docs/analysis.md's). Empty when every COR has a value.
+  std::string cor_note;
 };
+
+/// The COR fields of an Evaluation by name, in trace.csv order.
+inline constexpr const char* kEvaluationCors[] = {"energetic", "energetic_direct_work", "kinematic",
+                                                  "kinematic_centroid", "kinetic"};
+/// The value of the COR field `cor` (one of kEvaluationCors).
+double evaluation_cor(const Evaluation& ev, std::string_view cor);
+/// The reason code cor_note gives for `cor`; empty when it gives none.
+std::string cor_note_code(const Evaluation& ev, std::string_view cor);
+/// Adds "<field>: no_reason_given" to cor_note for every NaN COR it does not explain (a model that gave
+/// no reason, or a journal entry written before cor_note existed), so no empty COR goes unexplained.
+void complete_cor_note(Evaluation& ev);
 
 /// Simulates one collision of `condition` with grain-grain input COR `input_cor`.
 /// `repeat` numbers the repeat (0-based) and `seed` is its random seed (the same for every

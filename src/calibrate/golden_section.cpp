@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace cordem::calibrate {
 
@@ -21,7 +22,10 @@ Interval golden_next(Interval range, GoldenPoints points, double f_a, double f_b
   // The paper re-simulates both points in every iteration (its Table 3 lists F(0.463) and
   // F(0.464) separately); cordem does the same rather than reusing the old interior point,
   // which with phi = 0.618 is close to, but not exactly, the new one.
-  if (std::abs(f_a - points.a) > std::abs(f_b - points.b)) return Interval{points.a, range.high};
+  const auto distance = [](double f, double e) {
+    return std::isnan(f) ? std::numeric_limits<double>::infinity() : std::abs(f - e);
+  };
+  if (distance(f_a, points.a) > distance(f_b, points.b)) return Interval{points.a, range.high};
   return Interval{range.low, points.b};
 }
 

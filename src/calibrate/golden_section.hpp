@@ -30,6 +30,8 @@ GoldenPoints golden_points(Interval range, double phi = kPaperGoldenRatio);
 
 /// The paper's rule: the goal is the input whose F is closest to itself, so
 /// if |F(a) - a| > |F(b) - b| the new range is [a, B], else [A, b] (a tie keeps [A, b]).
+/// An F that is NaN (no valid repeat) counts as the farther one: a point without a value cannot
+/// be the one closest to itself (both NaN: a tie).
 Interval golden_next(Interval range, GoldenPoints points, double f_a, double f_b);
 
 }  // namespace cordem::calibrate

@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -58,6 +59,10 @@ std::string format_evaluation(const Evaluation& ev_in) {
   std::string out;
   for_each_field(ev, [&](const std::string& name, double& v) { out += fmt::format("{}={}\n", name, io::format_double(v)); });
   out += fmt::format("steps={}\n", ev.steps);
+  // One line: a note never holds a line break that would end the entry's field early.
+  std::string note = ev.cor_note;
+  std::replace(note.begin(), note.end(), '\n', ' ');
+  out += fmt::format("cor_note={}\n", note);
   return out;
 }
 
@@ -87,6 +92,8 @@ std::optional<Evaluation> parse_evaluation(const std::string& text) {
   if (it == kv.end()) return std::nullopt;
   const auto [ptr, ec] = std::from_chars(it->second.data(), it->second.data() + it->second.size(), ev.steps);
   if (!ok || ec != std::errc() || ptr != it->second.data() + it->second.size()) return std::nullopt;
+  // Entries written before cor_note existed have none: they read as an empty note.
+  if (auto note = kv.find("cor_note"); note != kv.end()) ev.cor_note = note->second;
   return ev;
 }
 

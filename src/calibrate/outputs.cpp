@@ -66,12 +66,32 @@ std::vector<double> target_values(const StageResult& s, CorDefinition cor) {
 Json stage_summary(const StageResult* s, CorDefinition cor) {
   if (!s) return nullptr;
   const MeanSd ms = mean_sd(target_values(*s, cor));
+  const InvalidRepeats inv = invalid_repeats({*s}, cor);
   Json j;
   j["input_cor"] = s->input_cor;
   j["calculated_mean"] = jnum(ms.mean);
   j["calculated_sd"] = jnum(ms.sd);
   j["difference"] = jnum(ms.mean - s->input_cor);
+  j["calculated_valid"] = ms.valid;
+  j["invalid_repeats"] = inv.invalid;
+  j["invalid_reason"] = inv.most_common().empty() ? Json(nullptr) : Json(inv.most_common());
   return j;
+}
+
+// Per condition: how many simulations lack the target COR, and why, most frequent reason first.
+Json invalid_summary(const ConditionResult& r, CorDefinition cor) {
+  const InvalidRepeats inv = invalid_repeats(r.stages, cor);
+  Json reasons = Json::object();
+  for (const auto& [code, n] : inv.reasons) reasons[code] = n;
+  return {{"count", inv.invalid}, {"simulations", inv.total},
+          {"most_common_reason", inv.most_common().empty() ? Json(nullptr) : Json(inv.most_common())},
+          {"reasons", reasons}};
+}
+
+std::string reasons_text(const InvalidRepeats& inv) {
+  std::string out;
+  for (const auto& [code, n] : inv.reasons) out += fmt::format("{}{} x {}", out.empty() ? "" : ", ", code, n);
+  return out;
 }
 
 }  // namespace
@@ -103,7 +123,7 @@ std::string trace_csv(const std::vector<ConditionResult>& results) {
   std::string out = io::csv_line({"impact_angle_deg", "impact_velocity_m_s", "stage", "input_cor", "repeat", "seed",
                                   "energetic", "energetic_direct_work", "kinematic", "kinematic_centroid", "kinetic",
                                   "v1x", "v1y", "v1z", "w1x", "w1y", "w1z", "v2x", "v2y", "v2z", "w2x", "w2y", "w2z",
-                                  "steps", "key"});
+                                  "steps", "key", "cor_note"});
   for (const auto& r : results)
     for (const auto& s : r.stages)
       for (std::size_t i = 0; i < s.repeats.evaluations.size(); ++i) {
@@ -117,6 +137,7 @@ std::string trace_csv(const std::vector<ConditionResult>& results) {
           for (double x : *v) row.push_back(num(x));
         row.push_back(std::to_string(e.steps));
         row.push_back(i < s.repeats.keys.size() ? s.repeats.keys[i] : "");
+        row.push_back(e.cor_note);
         out += io::csv_line(row);
       }
   return out;
@@ -150,6 +171,9 @@ std::string input_vs_calculated_csv(const std::vector<ConditionResult>& results,
     header.push_back(fmt::format("{}_mean", col.name));
     header.push_back(fmt::format("{}_sd", col.name));
   }
+  // Appended (the columns above keep their places): how many repeats each mean is over, and why not all.
+  for (const char* name : {"calculated_valid", "invalid_repeats", "invalid_reason"}) header.push_back(name);
+  for (const auto& col : kCompared) header.push_back(fmt::format("{}_valid", col.name));
   std::string out = io::csv_line(header);
   for (const auto& r : results)
     for (const auto& [label, stage] : {std::pair{"kinematic", "kinematic_input"}, std::pair{"calibrated", "calibrated_input"}}) {
@@ -159,11 +183,18 @@ std::string input_vs_calculated_csv(const std::vector<ConditionResult>& results,
       std::vector<std::string> row{num(r.condition.impact_angle_deg), num(r.condition.impact_velocity_m_s), label,
                                    num(s->input_cor), std::to_string(s->repeats.evaluations.size()), num(calc.mean),
                                    num(calc.sd), num(calc.mean - s->input_cor)};
+      std::vector<std::string> valid;
       for (const auto& col : kCompared) {
         const MeanSd ms = mean_sd(field(s->repeats, col.get));
         row.push_back(num(ms.mean));
         row.push_back(num(ms.sd));
+        valid.push_back(std::to_string(ms.valid));
       }
+      const InvalidRepeats inv = invalid_repeats({*s}, options.cor);
+      row.push_back(std::to_string(calc.valid));
+      row.push_back(std::to_string(inv.invalid));
+      row.push_back(inv.most_common());
+      row.insert(row.end(), valid.begin(), valid.end());
       out += io::csv_line(row);
     }
   return out;
@@ -224,10 +255,15 @@ std::string summary_json(const CampaignInputs& inputs, const CampaignOptions& op
     c["fixed_points"] = r.roots;
     c["fixed_points_in_range"] = r.roots_in_range;
     Json golden = Json::array();
-    for (const auto& g : r.golden)
+    for (const auto& g : r.golden) {
+      const auto valid = [&](const char* end) {
+        const StageResult* s = r.stage(fmt::format("golden_{}_{}", g.iteration, end));
+        return s ? Json(mean_sd(target_values(*s, m.cor)).valid) : Json(nullptr);
+      };
       golden.push_back({{"iteration", g.iteration}, {"range", {g.range.low, g.range.high}}, {"a", g.points.a},
                         {"b", g.points.b}, {"f_a", jnum(g.f_a)}, {"f_b", jnum(g.f_b)},
-                        {"next", {g.next.low, g.next.high}}});
+                        {"next", {g.next.low, g.next.high}}, {"f_a_valid", valid("a")}, {"f_b_valid", valid("b")}});
+    }
     c["golden_section"] = golden;
     Json steps = Json::array();
     for (const auto& s : r.robust_steps)
@@ -238,6 +274,18 @@ std::string summary_json(const CampaignInputs& inputs, const CampaignOptions& op
     c["kinematic_input"] = stage_summary(r.stage("kinematic_input"), m.cor);
     c["calibrated_input"] = stage_summary(r.stage("calibrated_input"), m.cor);
     c["simulations"] = r.simulations();
+    c["invalid_repeats"] = invalid_summary(r, m.cor);
+    if (r.diagnosis) {
+      c["sign_change_in_unit_interval"] = r.diagnosis->sign_change;
+      Json points = Json::array();
+      for (const auto& p : r.diagnosis->points)
+        points.push_back({{"input_cor", p.input}, {"f_mean", jnum(p.f.mean)}, {"f_sd", jnum(p.f.sd)},
+                          {"valid", p.f.valid}, {"f_minus_e", jnum(p.f.mean - p.input)}});
+      c["diagnosis"] = {{"tolerance", kDiagnosisTolerance}, {"points", points}, {"sentence", r.diagnosis->sentence}};
+    } else {
+      c["sign_change_in_unit_interval"] = nullptr;
+      c["diagnosis"] = nullptr;
+    }
     conditions.push_back(c);
   }
   j["conditions"] = conditions;
@@ -268,22 +316,30 @@ std::string report_md(const CampaignInputs& inputs, const CampaignOptions& optio
   }
 
   out += "\n## Input against calculated COR (the paper's Table 9)\n\n";
-  out += "| angle (deg) | velocity (m/s) | input | e_input | e_calculated (mean +/- sd) | difference |\n";
-  out += "|---|---|---|---|---|---|\n";
+  out += "| angle (deg) | velocity (m/s) | input | e_input | e_calculated (mean +/- sd) | difference | valid repeats |\n";
+  out += "|---|---|---|---|---|---|---|\n";
   for (const auto& r : results)
     for (const auto& [label, stage] : {std::pair{"kinematic", "kinematic_input"}, std::pair{"calibrated", "calibrated_input"}}) {
       const StageResult* s = r.stage(stage);
       if (!s) continue;
       const MeanSd ms = mean_sd(target_values(*s, m.cor));
-      out += fmt::format("| {} | {} | {} | {} | {} +/- {} | {} |\n", r.condition.impact_angle_deg,
+      const InvalidRepeats inv = invalid_repeats({*s}, m.cor);
+      const std::string valid = inv.invalid == 0 ? fmt::format("{}", ms.valid)
+                                                 : fmt::format("{} of {} ({})", ms.valid, s->repeats.evaluations.size(),
+                                                               reasons_text(inv));
+      out += fmt::format("| {} | {} | {} | {} | {} +/- {} | {} | {} |\n", r.condition.impact_angle_deg,
                          r.condition.impact_velocity_m_s, label, fixed(s->input_cor), fixed(ms.mean), fixed(ms.sd),
-                         fixed(ms.mean - s->input_cor));
+                         fixed(ms.mean - s->input_cor), valid);
     }
 
   out += "\n## Search trace\n";
   for (const auto& r : results) {
     out += fmt::format("\n### {} deg, {} m/s\n\n{}\n\n", r.condition.impact_angle_deg, r.condition.impact_velocity_m_s,
                        r.message);
+    const InvalidRepeats inv = invalid_repeats(r.stages, m.cor);
+    out += inv.invalid == 0 ? fmt::format("Every one of the {} simulations has a {} COR.\n\n", inv.total, to_string(m.cor))
+                            : fmt::format("{} of the {} simulations have no {} COR ({}); each mean is over the valid "
+                                          "repeats.\n\n", inv.invalid, inv.total, to_string(m.cor), reasons_text(inv));
     if (!r.golden.empty()) {
       out += "| iteration | range | a | F(a) | b | F(b) | next range |\n|---|---|---|---|---|---|---|\n";
       for (const auto& g : r.golden)
@@ -299,6 +355,14 @@ std::string report_md(const CampaignInputs& inputs, const CampaignOptions& optio
                            fixed(s.g.standard_error, 5), fixed(s.bracket.low), fixed(s.bracket.high));
     }
     if (!r.roots.empty()) out += fmt::format("\nReal roots of fit(e) = e: {}.\n", join(r.roots, ", "));
+    if (r.diagnosis) {
+      out += fmt::format("\nF(e) - e at every evaluated input (sign change in (0, 1]: {}):\n\n",
+                         r.diagnosis->sign_change ? "yes" : "no");
+      out += "| e | F(e) (mean of valid repeats) | F(e) - e | valid repeats |\n|---|---|---|---|\n";
+      for (const auto& p : r.diagnosis->points)
+        out += fmt::format("| {} | {} | {} | {} |\n", fixed(p.input), fixed(p.f.mean), fixed(p.f.mean - p.input, 5),
+                           p.f.valid);
+    }
   }
   return out;
 }

@@ -91,6 +91,11 @@ ForwardModelInfo make_synthetic_model(const std::string& name, const std::string
   spec.noise = take("noise", 0.0);
   spec.jitter = take("jitter", 0.0);
   spec.direct_offset = take("direct_offset", 0.0);
+  const double invalid_every = take("invalid_every", 0.0);
+  spec.invalid_below = take("invalid_below", 0.0);
+  if (invalid_every < 0 || invalid_every > 1e6 || invalid_every != std::floor(invalid_every))
+    throw InputError("--model", 0, "invalid_every", "must be a whole number in [0, 1000000]");
+  spec.invalid_every = static_cast<int>(invalid_every);
   const double delay = take("delay_ms", 0.0);
   if (spec.noise < 0 || spec.jitter < 0 || delay < 0 || delay > 60000)
     throw InputError("--model", 0, "", "noise and jitter must be >= 0, delay_ms in [0, 60000]");
@@ -101,7 +106,10 @@ ForwardModelInfo make_synthetic_model(const std::string& name, const std::string
   info.identity = relative ? fmt::format("{}:ratio={},slope={}", name, ratio, slope)
                            : fmt::format("{}:k2={},k1={},k0={}", name, spec.k2, spec.k1, spec.k0);
   info.identity += fmt::format(",noise={},jitter={},direct_offset={}", spec.noise, spec.jitter, spec.direct_offset);
-  info.evaluate = [spec, relative, ratio, slope](const Condition& c, double input, int, std::uint64_t seed) {
+  // Appended only when set, so the identities (and journal keys) of every earlier synthetic campaign stand.
+  if (spec.invalid_every > 0) info.identity += fmt::format(",invalid_every={}", spec.invalid_every);
+  if (spec.invalid_below > 0) info.identity += fmt::format(",invalid_below={}", spec.invalid_below);
+  info.evaluate = [spec, relative, ratio, slope](const Condition& c, double input, int repeat, std::uint64_t seed) {
     if (spec.delay_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(spec.delay_ms));
     SyntheticSpec s = spec;
     if (relative) s.k0 = ratio * c.kinematic_cor_mean * (1.0 - slope);
@@ -121,6 +129,10 @@ ForwardModelInfo make_synthetic_model(const std::string& name, const std::string
     ev.w1 = {0.0, 50.0 * (1.0 - ev.energetic), 0.0};
     ev.w2 = {0.0, -50.0 * (1.0 - ev.energetic), 0.0};
     ev.steps = 1;
+    if ((s.invalid_every > 0 && (repeat + 1) % s.invalid_every == 0) || input < s.invalid_below) {
+      ev.energetic = Evaluation::kNaN;
+      ev.cor_note = "energetic: synthetic_invalid";
+    }
     return ev;
   };
   return info;

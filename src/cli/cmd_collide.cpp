@@ -36,15 +36,20 @@ struct CollideOptions {
   bool no_fast_forward = false;
 };
 
-// Scalars over repeats as {"mean", "sd"} (sample sd); a single run stays a plain value.
-nlohmann::json summarise(const std::vector<double>& v, bool plain) {
-  if (plain) return v.front();
+// Scalars over repeats as {"mean", "sd", "valid"} (sample sd) over the repeats that have a value (a COR may have
+// none: cor.energetic_note says why), as the campaign averages; a single run stays a plain value (null: none).
+nlohmann::json summarise(const std::vector<double>& all, bool plain) {
+  if (plain) return std::isfinite(all.front()) ? nlohmann::json(all.front()) : nlohmann::json(nullptr);
+  std::vector<double> v;
+  for (double x : all)
+    if (std::isfinite(x)) v.push_back(x);
+  if (v.empty()) return {{"mean", nullptr}, {"sd", nullptr}, {"valid", 0}};
   double mean = 0;
   for (double x : v) mean += x;
   mean /= static_cast<double>(v.size());
   double ss = 0;
   for (double x : v) ss += (x - mean) * (x - mean);
-  return {{"mean", mean}, {"sd", v.size() > 1 ? std::sqrt(ss / static_cast<double>(v.size() - 1)) : 0.0}};
+  return {{"mean", mean}, {"sd", v.size() > 1 ? std::sqrt(ss / static_cast<double>(v.size() - 1)) : 0.0}, {"valid", v.size()}};
 }
 
 nlohmann::json summarise_vec(const std::vector<Vec3>& v, bool plain) {
@@ -139,13 +144,30 @@ void run_collide(const CollideOptions& o) {
               {"kinematic", scal([](const R& r) { return r.collision.cor.kinematic; })},
               {"kinematic_centroid", scal([](const R& r) { return r.collision.cor.kinematic_centroid; })},
               {"kinetic", scal([](const R& r) { return r.collision.cor.kinetic; })}};
+  // Why the paper's energetic COR has no value, per run (null where it has one): the code of docs/analysis.md.
+  {
+    nlohmann::json notes = nlohmann::json::array();
+    for (const auto& r : runs) {
+      const analysis::CorNote* n = r.collision.cor.note("energetic");
+      notes.push_back(n ? nlohmann::json(n->code) : nlohmann::json(nullptr));
+    }
+    j["cor"]["energetic_note"] = plain ? notes.front() : notes;
+  }
   j["contact"] = {{"duration_s", scal([](const R& r) { return r.collision.contact.duration; })},
                   {"compression_s", scal([](const R& r) { return r.collision.contact.compression_duration; })},
                   {"peak_normal_force_N", scal([](const R& r) { return r.collision.contact.peak_normal_force; })},
                   {"peak_tangential_force_N", scal([](const R& r) { return r.collision.contact.peak_tangential_force; })},
                   {"stages", scal([](const R& r) { return static_cast<double>(r.collision.stages.size()); })}};
-  j["post"] = {{"grain1", {{"v", vec([](const R& r) { return r.post_v1; })}, {"w", vec([](const R& r) { return r.post_w1; })}}},
-               {"grain2", {{"v", vec([](const R& r) { return r.post_v2; })}, {"w", vec([](const R& r) { return r.post_w2; })}}}};
+  // The body axis the camera followed is a choice per run, not a quantity to average: one number, or one per repeat.
+  const auto axes = [&](auto f) {
+    nlohmann::json a = nlohmann::json::array();
+    for (const auto& r : runs) a.push_back(f(r));
+    return plain ? a.front() : a;
+  };
+  j["post"] = {{"grain1", {{"v", vec([](const R& r) { return r.post_v1; })}, {"w", vec([](const R& r) { return r.post_w1; })},
+                           {"camera_axis", axes([](const R& r) { return r.camera_axis1; })}}},
+               {"grain2", {{"v", vec([](const R& r) { return r.post_v2; })}, {"w", vec([](const R& r) { return r.post_w2; })},
+                           {"camera_axis", axes([](const R& r) { return r.camera_axis2; })}}}};
   double simulated = 0;
   std::uint64_t steps = 0;
   for (const auto& r : runs) simulated += r.simulated_s, steps += r.steps;
@@ -161,8 +183,9 @@ void run_collide(const CollideOptions& o) {
     return;
   }
   const auto show = [](const nlohmann::json& v) {
-    return v.is_object() ? fmt::format("{:.4f} +- {:.4f}", v["mean"].get<double>(), v["sd"].get<double>())
-                         : fmt::format("{:.4f}", v.get<double>());
+    if (v.is_null() || (v.is_object() && v["mean"].is_null())) return std::string("no value");
+    if (!v.is_object()) return fmt::format("{:.4f}", v.get<double>());
+    return fmt::format("{:.4f} +- {:.4f}", v["mean"].get<double>(), v["sd"].get<double>());
   };
   std::printf("%s", fmt::format("collision test: {} deg, {} m/s, input COR {:.4f}, mode {}, {} run(s)\n", o.angle_deg,
                                 o.velocity, cor, o.mode, o.repeats).c_str());
@@ -171,8 +194,16 @@ void run_collide(const CollideOptions& o) {
                                   config.rig.b * 1e3, config.rig.beta_deg).c_str());
   std::printf("%s", fmt::format("  impact velocity {} m/s, angle {} deg\n", show(j["impact"]["velocity_m_s"]),
                                 show(j["impact"]["angle_deg"])).c_str());
-  for (const char* k : {"energetic", "energetic_direct_work", "energetic_recorded_ratio", "kinematic", "kinematic_centroid", "kinetic"})
-    std::printf("  COR %-26s %s\n", k, show(j["cor"][k]).c_str());
+  for (const char* k : {"energetic", "energetic_direct_work", "energetic_recorded_ratio", "kinematic", "kinematic_centroid", "kinetic"}) {
+    const nlohmann::json& v = j["cor"][k];
+    const std::string valid = v.is_object() && v["valid"].get<int>() < o.repeats
+                                  ? fmt::format(" ({} of {} runs have a value)", v["valid"].get<int>(), o.repeats)
+                                  : "";
+    std::printf("  COR %-26s %s%s\n", k, show(v).c_str(), valid.c_str());
+  }
+  for (std::size_t r = 0; r < runs.size(); ++r)
+    for (const analysis::CorNote& n : runs[r].collision.cor.notes)
+      std::printf("%s", fmt::format("  run {}: {} has no value ({}): {}\n", r + 1, n.cor, n.code, n.text).c_str());
   std::printf("%s", fmt::format("  contact {} s, compression {} s, peak normal force {} N\n",
                                 show(j["contact"]["duration_s"]), show(j["contact"]["compression_s"]),
                                 show(j["contact"]["peak_normal_force_N"])).c_str());

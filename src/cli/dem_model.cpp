@@ -55,6 +55,9 @@ class DemModel {
     e.v2 = {r.post_v2.x(), r.post_v2.y(), r.post_v2.z()};
     e.w2 = {r.post_w2.x(), r.post_w2.y(), r.post_w2.z()};
     e.steps = static_cast<std::int64_t>(r.steps);
+    for (const char* cor : calibrate::kEvaluationCors)
+      if (const analysis::CorNote* note = r.collision.cor.note(cor))
+        e.cor_note += fmt::format("{}{}: {}", e.cor_note.empty() ? "" : "; ", cor, note->code);
     return e;
   }
 
@@ -123,7 +126,8 @@ calibrate::ForwardModelInfo make_dem_model(const calibrate::ModelContext& ctx) {
     return model->evaluate(c, e, repeat, seed);
   };
   // Anything that changes results belongs in the identity (it keys the journal); reuse does not (tested bit-identical).
-  info.identity = fmt::format("dem-2;mode={};ff={};b={};grain={};dt={};sample={};post={};perturb={},{},{}", mode,
+  // dem-3: w_Y from the camera axis followed frame by frame (issue 14), and cor_note in every result.
+  info.identity = fmt::format("dem-3;mode={};ff={};b={};grain={};dt={};sample={};post={};perturb={},{},{}", mode,
                               base.fast_forward ? 1 : 0, base.rig.b,
                               base.grain->name, base.materials.time_step, base.materials.sample_interval,
                               base.post_window, base.perturbation.position_sd, base.perturbation.yaw_sd_deg,

@@ -10,9 +10,11 @@
 
 #include <fmt/format.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <random>
+#include <stdexcept>
 
 namespace cordem::scene {
 
@@ -189,13 +191,44 @@ double bounding_gap(const integrate::World& world) {
   return (b.position[0] - b.position[1]).norm() - 2.0 * world.shapes()[0].bounding_radius;
 }
 
-// Angle of the long axis in the front view (XZ plane), for the camera's w_Y (Eq. 39-40).
-double front_view_angle(const Quat& q) {
-  const Vec3 e1 = q * Vec3::UnitX();
-  return std::atan2(e1.z(), e1.x());
+// Angle in the front view (XZ plane, from +X towards +Z) of body principal axis `axis` (1, 2 or 3).
+double front_view_angle(const Quat& q, int axis) {
+  const Vec3 e = q.normalized().toRotationMatrix().col(axis - 1);
+  return std::atan2(e.z(), e.x());
 }
 
 }  // namespace
+
+int camera_axis(const Quat& orientation) {
+  const Mat3 r = orientation.normalized().toRotationMatrix();
+  // The squared XZ projections of the three axes add up to 2 (their Y components to 1), so the longest is at
+  // least sqrt(2/3) long: the long axis is kept whenever it does as well as that guarantee, and the paper's
+  // measurement is changed only where it would be ill-conditioned. Always taking the longest would switch
+  // between the long axis and the face normal from one repeat to the next when both lie near the XZ plane.
+  const auto projection = [&](int k) { return std::hypot(r(0, k), r(2, k)); };
+  if (projection(0) >= std::sqrt(2.0 / 3.0) * (1.0 - 1e-12)) return 1;
+  int best = 0;
+  for (int k = 1; k < 3; ++k)
+    if (projection(k) > projection(best)) best = k;
+  return best + 1;
+}
+
+CameraSpin camera_angular_velocity_y(const std::vector<Quat>& frames, double span) {
+  if (frames.size() < 2 || !(span > 0))
+    throw std::invalid_argument("camera_angular_velocity_y: needs two frames or more over a positive span");
+  CameraSpin spin;
+  spin.axis = camera_axis(frames.front());
+  double turned = 0;
+  double previous = front_view_angle(frames.front(), spin.axis);
+  for (std::size_t k = 1; k < frames.size(); ++k) {
+    const double now = front_view_angle(frames[k], spin.axis);
+    turned += std::remainder(now - previous, 2.0 * kPi);  // frames less than half a turn apart
+    previous = now;
+  }
+  // alpha grows from +X towards +Z, which is a rotation about -Y.
+  spin.angular_velocity_y = -turned / span;
+  return spin;
+}
 
 analysis::Sample collision_sample(const integrate::World& world, std::vector<ContactExtras>* extras) {
   analysis::Sample s;
@@ -406,18 +439,32 @@ CollisionTestResult finish_collision(integrate::World& world, const CollisionTes
     if (touched && !touching && world.time() - last_contact >= config.settle_after) break;
     if (world.time() > give_up) throw std::runtime_error("the collision did not end within 50 ms");
   }
-  // Camera: positions and front-view angles at the window's ends (Eq. 37-40).
+  // Camera: positions at the window's ends, front-view angles at every frame (Eq. 37-40). Running to each frame
+  // reaches the same steps as one run to the end (the free flight is bit-identical however it is split).
   const integrate::WorldState at_start = world.state();
-  const double t0 = world.time();
-  world.run_until(t0 + config.post_window);
+  const double t0 = world.time(), t_end = t0 + config.post_window;
+  std::array<std::vector<Quat>, 2> frames;
+  const auto film = [&] {
+    for (std::size_t i = 0; i < 2; ++i) frames[i].push_back(world.bodies().orientation[i]);
+  };
+  film();
+  for (int k = 1;; ++k) {
+    const double t = std::min(t0 + k * kCameraFrameInterval, t_end);
+    world.run_until(t);
+    film();
+    if (t >= t_end) break;
+  }
   const double span = world.time() - t0;
   const auto& b0 = at_start.bodies;
   const auto& b1 = world.bodies();
-  const auto unwrap = [](double d) { return std::remainder(d, 2.0 * kPi); };
   result.post_v1 = (b1.position[0] - b0.position[0]) / span;
   result.post_v2 = (b1.position[1] - b0.position[1]) / span;
-  result.post_w1 = Vec3(0, -unwrap(front_view_angle(b1.orientation[0]) - front_view_angle(b0.orientation[0])) / span, 0);
-  result.post_w2 = Vec3(0, -unwrap(front_view_angle(b1.orientation[1]) - front_view_angle(b0.orientation[1])) / span, 0);
+  const CameraSpin spin1 = camera_angular_velocity_y(frames[0], span);
+  const CameraSpin spin2 = camera_angular_velocity_y(frames[1], span);
+  result.post_w1 = Vec3(0, spin1.angular_velocity_y, 0);
+  result.post_w2 = Vec3(0, spin2.angular_velocity_y, 0);
+  result.camera_axis1 = spin1.axis;
+  result.camera_axis2 = spin2.axis;
   result.steps = approach_steps + world.steps_taken();
   result.simulated_s = world.time();
 

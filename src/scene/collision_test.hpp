@@ -14,6 +14,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace cordem::scene {
 
@@ -92,6 +93,7 @@ struct CollisionTestResult {
   analysis::CollisionResult collision;
   analysis::CollisionRecord record;  // the sampled collision (for reports and exports)
   Vec3 post_v1, post_w1, post_v2, post_w2;  // camera-style (Eq. 37-40 analogue) over post_window
+  int camera_axis1 = 1, camera_axis2 = 1;   // body principal axis whose front-view angle gave post_w1, post_w2
   double simulated_s = 0;
   std::uint64_t steps = 0;
   double wall_s = 0;
@@ -123,6 +125,26 @@ CollisionTestResult run_collision_unsplit(const CollisionTestConfig& config);
 
 /// run_approach + run_collision.
 CollisionTestResult run_collision_test(const CollisionTestConfig& config);
+
+/// Interval between the camera frames at which the post-collision window follows each grain's front-view
+/// angle (s): a 4000 frames/s camera. Half a turn between two frames would take 12,600 rad/s (grains leave a
+/// collision at ~100), so the angle change unwraps frame by frame without a 2 pi or pi ambiguity.
+inline constexpr double kCameraFrameInterval = 0.25e-3;
+
+/// The body principal axis (1, 2 or 3) whose front-view angle a camera window that starts at `orientation`
+/// follows: the long axis (1), as the paper measures, while its projection on the XZ plane has at least the
+/// length sqrt(2/3) that the best of the three always reaches; otherwise the axis with the longest projection.
+/// A short projection makes the angle ill-conditioned (docs/collision-test.md, "What is measured").
+int camera_axis(const Quat& orientation);
+
+/// w_Y as a front-view camera measures it (Eq. 39-40, w_Y = -d alpha/dt): alpha is the angle of the
+/// camera_axis(frames.front()) axis in the XZ plane (from +X towards +Z), followed over the frames (the first
+/// and last span `span` seconds; consecutive ones less than half a turn apart) and unwrapped frame by frame.
+struct CameraSpin {
+  double angular_velocity_y = 0;  // rad/s
+  int axis = 1;                   // the body principal axis followed
+};
+CameraSpin camera_angular_velocity_y(const std::vector<Quat>& frames, double span);
 
 /// One analyser sample of a two-body world (bodies 0 and 1) with their body-body element contacts; the
 /// contact normals point from body 1's sphere into body 0's. extras, if given, receives what the sample lacks.

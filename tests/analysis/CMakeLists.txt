@@ -7,6 +7,7 @@ cordem_test_binary(cordem_analysis_tests
     liggghts_test.cpp
     edem_test.cpp
     export_record_test.cpp
+    cor_note_test.cpp
   DEPS cordem_analysis
   LABELS unit physics)
 # The lab engineer's tests build a separate binary listed there.

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 namespace cordem::calibrate {
 namespace {
@@ -59,6 +60,24 @@ TEST(Bootstrap, IntervalScalesWithTheRepeatNoise) {
     const double expected_width = 2 * 1.96 * 0.02 / std::sqrt(10.0) / 0.7;
     EXPECT_NEAR(l.high - l.low, expected_width, 0.6 * expected_width);
     EXPECT_EQ(ci(loud, 0.47).low, l.low);  // deterministic
+  }
+}
+
+TEST(Bootstrap, RepeatsWithoutAValueAreLeftOutOfEachResampledMean) {
+  // Repeat 3 blanked at every input: a resample fails only if it draws repeat 3 alone ((1/8)^8), the others give
+  // the interval of the valid repeats instead of NaN.
+  for (bool sweep : {true, false}) {
+    auto points = affine_points(0.47, 0.3, 0.01, 8, 5, 6);
+    for (auto& p : points) p.values[3] = std::numeric_limits<double>::quiet_NaN();
+    const auto ci = sweep ? bootstrap_sweep(points, 0.47, 400, 3) : bootstrap_points(points, 0.47, 400, 3);
+    EXPECT_TRUE(std::isfinite(ci.low) && std::isfinite(ci.high));
+    EXPECT_LT(ci.low, ci.high);
+    EXPECT_EQ(ci.failed, 0);
+    // Half the inputs without any valid repeat: they drop out of every resample, the rest still brackets.
+    for (std::size_t j = 0; j < points.size(); j += 2)
+      for (double& v : points[j].values) v = std::numeric_limits<double>::quiet_NaN();
+    const auto half = sweep ? bootstrap_sweep(points, 0.47, 400, 3) : bootstrap_points(points, 0.47, 400, 3);
+    EXPECT_TRUE(std::isfinite(half.low)) << sweep;
   }
 }
 

@@ -3,7 +3,11 @@
 // Both methods against synthetic forward models with known fixed points, and the runner's files.
 #include "calibrate/campaign.hpp"
 #include "calibrate/synthetic_model.hpp"
+#include "io/csv.hpp"
 #include "support/run_command.hpp"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include <gtest/gtest.h>
 
@@ -77,9 +81,12 @@ TEST(Calibration, PaperMethodRunsThePlannedSimulationsAndShrinksTheRange) {
   long count = 0;
   const ConditionResult r = calibrate("synthetic-quadratic", Method::paper, k60, 1, 5, &count);
   MethodOptions o;
-  EXPECT_EQ(count, planned_simulations(o));  // 5 x (1 + 2 x 3 + 11 + 1) requested
+  // 5 x (1 + 2 x 3 + 11 + 1) requested; the plan also allows for the two diagnosis inputs that replace the
+  // calibrated input when there is no fixed point.
+  EXPECT_EQ(count, planned_simulations(o) - 5);
   // Both ends of the final range are golden points of earlier iterations: 2 x 5 reused.
-  EXPECT_EQ(r.simulations(), planned_simulations(o) - 10);
+  EXPECT_EQ(r.simulations(), planned_simulations(o) - 15);
+  EXPECT_FALSE(r.diagnosis.has_value());
   ASSERT_EQ(r.golden.size(), 3u);
   EXPECT_NEAR(r.golden[0].range.low, 0.3285, 1e-12);
   EXPECT_NEAR(r.range.width(), 0.219 * std::pow(0.618, 3), 1e-12);
@@ -164,6 +171,161 @@ TEST(Calibration, DirectWorkDefinitionCalibratesTheOtherCor) {
   // 0.47 + 0.3 (e - 0.47) + 0.035 = e  =>  e = 0.47 + 0.035 / 0.7 = 0.52
   ASSERT_EQ(r.status, CalibrationStatus::ok) << r.message;
   EXPECT_NEAR(r.value, 0.52, 1e-9);
+}
+
+TEST(Calibration, RepeatsWithoutAValueAreLeftOutOfTheMeansAndCounted) {
+  // Repeats 1 and 3 of 5 have no energetic COR at any input (what Eq. 30 does to some DEM repeats).
+  const std::string spec = "synthetic-quadratic:noise=0.004,invalid_every=2";
+  const double truth = (13.0 - std::sqrt(169.0 - 4 * 11.41 * 3.598)) / (2 * 11.41);
+  const ConditionResult r = calibrate(spec, Method::paper, k60);
+  ASSERT_EQ(r.status, CalibrationStatus::ok) << r.message;
+  EXPECT_NEAR(r.value, truth, 0.01);
+  // F(a) of the first golden iteration is the mean of the valid repeats 0, 2 and 4, evaluated here directly.
+  const ForwardModelInfo model = make_forward_model(spec, {});
+  double sum = 0;
+  for (int rep : {0, 2, 4}) sum += model.evaluate(k60, r.golden[0].points.a, rep, repeat_seed(1, k60, rep)).energetic;
+  EXPECT_DOUBLE_EQ(r.golden[0].f_a, sum / 3);
+  const InvalidRepeats inv = invalid_repeats(r.stages, CorDefinition::energetic);
+  EXPECT_EQ(inv.invalid, 2 * inv.total / 5);
+  EXPECT_EQ(inv.most_common(), "synthetic_invalid");
+  EXPECT_NE(r.message.find(fmt::format("{} of {} simulations have no energetic COR (most common reason: "
+                                       "synthetic_invalid)", inv.invalid, inv.total)), std::string::npos) << r.message;
+  // The direct-work COR has a value in every repeat: calibrating it counts no invalid repeat.
+  EXPECT_EQ(invalid_repeats(r.stages, CorDefinition::energetic_direct_work).invalid, 0);
+}
+
+TEST(Calibration, InputsWithoutAValidRepeatAreLeftOutOfTheFitByName) {
+  // Below 0.46 no repeat has a value: the lowest sweep inputs drop out, the rest still bracket the 0.474 root.
+  const ConditionResult r = calibrate("synthetic-quadratic:invalid_below=0.46", Method::paper, k60);
+  ASSERT_EQ(r.status, CalibrationStatus::ok) << r.message;
+  ASSERT_TRUE(r.fit.has_value());
+  int below = 0;
+  for (int j = 1; j <= 11; ++j) below += r.stage(fmt::format("sweep_{}", j))->input_cor < 0.46;
+  ASSERT_GT(below, 0);
+  EXPECT_EQ(r.fit->points, 11 - below);
+  EXPECT_NE(r.message.find(fmt::format("{} of the 11 sweep inputs have no valid repeat and are left out of the fit: "
+                                       "{:.4f} (synthetic_invalid)", below, r.stage("sweep_1")->input_cor)),
+            std::string::npos)
+      << r.message;
+  EXPECT_NEAR(r.value, (13.0 - std::sqrt(169.0 - 4 * 11.41 * 3.598)) / (2 * 11.41), 1e-6);  // noise-free
+}
+
+TEST(Calibration, TooFewValidSweepInputsAreReportedNotSkipped) {
+  const ConditionResult r = calibrate("synthetic-quadratic:invalid_below=0.9", Method::paper, k60);
+  EXPECT_EQ(r.status, CalibrationStatus::too_few_valid_inputs);
+  EXPECT_FALSE(r.fit.has_value());
+  EXPECT_TRUE(std::isnan(r.value));
+  EXPECT_NE(r.message.find("no quadratic fitted: it needs 3 sweep inputs with a valid repeat, and 0 of 11 have one"),
+            std::string::npos) << r.message;
+  // The diagnosis still runs: F(1) = 3.008 has a value, F(0.05) has none.
+  ASSERT_TRUE(r.diagnosis.has_value());
+  EXPECT_NE(r.message.find("no valid repeat at e = 0.0500 (synthetic_invalid)"), std::string::npos) << r.message;
+  const ConditionResult robust = calibrate("synthetic-quadratic:invalid_below=0.9", Method::robust, k60);
+  EXPECT_EQ(robust.status, CalibrationStatus::too_few_valid_inputs);
+  EXPECT_NE(robust.message.find("no valid repeat at input"), std::string::npos) << robust.message;
+}
+
+TEST(Calibration, WithoutAFixedPointThePaperMethodSaysWhetherFMinusEChangesSignOnTheUnitInterval) {
+  struct Case {
+    const char* spec;
+    bool sign_change;
+    const char* says;
+  };
+  for (const Case& c : {Case{"synthetic-affine:fixed=2,slope=0.5", false, "F > e everywhere (the grain-level contact "
+                                                                            "is damped less than the input says)"},
+                        Case{"synthetic-affine:fixed=-0.5,slope=0.5", false, "F < e everywhere (the grain-level "
+                                                                              "contact is damped more than the input says)"},
+                        // The root 0.9 lies far above the searched [0.33, 0.55]: found by the check at e = 1.
+                        Case{"synthetic-affine:fixed=0.9,slope=0.3", true, "changes sign over (0, 1], between e = "}}) {
+    const ConditionResult r = calibrate(c.spec, Method::paper, k60);
+    EXPECT_EQ(r.status, CalibrationStatus::no_fixed_point) << c.spec << ": " << r.message;
+    ASSERT_TRUE(r.diagnosis.has_value()) << c.spec;
+    EXPECT_EQ(r.diagnosis->sign_change, c.sign_change) << c.spec;
+    EXPECT_NE(r.message.find(c.says), std::string::npos) << c.spec << ": " << r.message;
+    EXPECT_NE(r.message.find("no solution in"), std::string::npos) << r.message;  // the fit's own sentence stays
+    ASSERT_NE(r.stage("diagnose_low"), nullptr);
+    ASSERT_NE(r.stage("diagnose_high"), nullptr);
+    EXPECT_EQ(r.stage("diagnose_low")->input_cor, kDiagnoseLow);
+    EXPECT_EQ(r.stage("diagnose_high")->input_cor, kDiagnoseHigh);
+    EXPECT_EQ(r.stage("calibrated_input"), nullptr);
+    // Every evaluated input, in order, with F from the model's closed form (noise-free).
+    const auto& pts = r.diagnosis->points;
+    ASSERT_GE(pts.size(), 2u);
+    EXPECT_EQ(pts.front().input, kDiagnoseLow);
+    EXPECT_EQ(pts.back().input, kDiagnoseHigh);
+    const double fixed = c.sign_change ? 0.9 : (c.says[2] == '>' ? 2.0 : -0.5);
+    const double slope = c.sign_change ? 0.3 : 0.5;
+    for (const auto& p : pts) EXPECT_NEAR(p.f.mean, fixed + slope * (p.input - fixed), 1e-12) << p.input;
+  }
+  // F = e everywhere: neither sign.
+  const ConditionResult identity = calibrate("synthetic-identity", Method::paper, k60);
+  ASSERT_TRUE(identity.diagnosis.has_value());
+  EXPECT_FALSE(identity.diagnosis->sign_change);
+  EXPECT_NE(identity.message.find("F(e) = e within 0.001 at every evaluated input"), std::string::npos)
+      << identity.message;
+}
+
+// Every row of trace.csv: an empty COR field has a reason in the same row's cor_note, naming that COR.
+void expect_every_empty_cor_explained(const std::filesystem::path& trace, int& empty_rows) {
+  const auto t = io::CsvTable::read(trace);
+  ASSERT_EQ(t.header().back(), "cor_note");
+  const std::size_t note = t.column("cor_note");
+  for (std::size_t row = 0; row < t.rows(); ++row)
+    for (const char* cor : kEvaluationCors) {
+      if (!t.cell(row, t.column(cor)).empty()) continue;
+      ++empty_rows;
+      EXPECT_NE(t.cell(row, note).find(std::string(cor) + ": "), std::string::npos)
+          << "line " << t.line_of(row) << ": " << cor << " empty, cor_note '" << t.cell(row, note) << "'";
+    }
+}
+
+TEST(CampaignRunner, EveryEmptyCorInTraceHasItsReasonAndTheOutputsCountTheInvalidRepeats) {
+  const auto dir = testing::scratch_dir("CampaignRunner.InvalidRepeats");
+  CampaignInputs in;
+  in.conditions_file = read_conditions_file("");
+  in.parameters_file = read_parameters_file("");
+  in.conditions = {k60, condition(60, 1.7, 0.257)};
+  CampaignOptions o;
+  o.method.repeats = 4;
+  o.method.golden_iterations = 1;
+  o.method.sweep_points = 4;
+  o.jobs = 2;
+  o.progress = ProgressMode::none;
+  o.out_dir = dir;
+  // Repeats 1 and 3 invalid everywhere; at 1.7 m/s (e_K 0.257) every input below 0.3 has no value at all.
+  const ForwardModelInfo model = make_forward_model("synthetic-affine:ratio=1.1,noise=0.01,invalid_every=2,invalid_below=0.3", {});
+  const CampaignRun run = run_campaign(in, o, model);
+  int empty = 0;
+  expect_every_empty_cor_explained(dir / "trace.csv", empty);
+  EXPECT_GT(empty, 0);
+  // k60 still calibrates from the valid half of its repeats.
+  EXPECT_EQ(run.results[0].status, CalibrationStatus::ok) << run.results[0].message;
+
+  const auto summary = nlohmann::json::parse(testing::slurp(dir / "summary.json"));
+  for (std::size_t i = 0; i < 2; ++i) {
+    const auto& c = summary["conditions"][i];
+    const InvalidRepeats inv = invalid_repeats(run.results[i].stages, CorDefinition::energetic);
+    EXPECT_EQ(c["invalid_repeats"]["count"], inv.invalid);
+    EXPECT_EQ(c["invalid_repeats"]["simulations"], inv.total);
+    EXPECT_EQ(c["invalid_repeats"]["most_common_reason"], "synthetic_invalid");
+    EXPECT_GT(inv.invalid, 0);
+  }
+  const auto ivc = io::CsvTable::read(dir / "input_vs_calculated.csv");
+  const std::vector<std::string> tail(ivc.header().end() - 16, ivc.header().end());
+  EXPECT_EQ(tail[0], "calculated_valid");
+  EXPECT_EQ(tail[1], "invalid_repeats");
+  EXPECT_EQ(tail[2], "invalid_reason");
+  EXPECT_EQ(tail[3], "energetic_valid");
+  EXPECT_EQ(ivc.header().back(), "w2y_valid");
+  for (std::size_t row = 0; row < ivc.rows(); ++row) {
+    const double valid = ivc.number(row, ivc.column("calculated_valid"));
+    EXPECT_EQ(valid + ivc.number(row, ivc.column("invalid_repeats")), 4.0);
+    EXPECT_LE(valid, 2.0);  // repeats 1 and 3 never count
+    EXPECT_EQ(ivc.cell(row, ivc.column("invalid_reason")), "synthetic_invalid");
+    EXPECT_EQ(ivc.number(row, ivc.column("energetic_direct_work_valid")), 4.0);
+  }
+  const std::string report = testing::slurp(dir / "report.md");
+  EXPECT_NE(report.find("simulations have no energetic COR (synthetic_invalid x "), std::string::npos);
 }
 
 TEST(CampaignRunner, SecondRunTakesEverythingFromTheJournalAndWritesTheSameFiles) {

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <map>
 
 namespace cordem::calibrate {
@@ -77,6 +78,22 @@ TEST(GoldenSection, TieKeepsTheLowerPart) {
   const Interval next = golden_next(r, p, p.a + 0.01, p.b - 0.01);
   EXPECT_DOUBLE_EQ(next.low, r.low);
   EXPECT_DOUBLE_EQ(next.high, p.b);
+}
+
+TEST(GoldenSection, APointWithoutAValueCountsAsTheFartherOne) {
+  // No valid repeat at a point: it cannot be the input closest to reproducing itself, however far the other is.
+  const Interval r{0.3, 0.5};
+  const GoldenPoints p = golden_points(r);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const Interval a_missing = golden_next(r, p, nan, p.b + 0.2);
+  EXPECT_DOUBLE_EQ(a_missing.low, p.a);
+  EXPECT_DOUBLE_EQ(a_missing.high, r.high);
+  const Interval b_missing = golden_next(r, p, p.a + 0.2, nan);
+  EXPECT_DOUBLE_EQ(b_missing.low, r.low);
+  EXPECT_DOUBLE_EQ(b_missing.high, p.b);
+  const Interval both = golden_next(r, p, nan, nan);  // a tie
+  EXPECT_DOUBLE_EQ(both.low, r.low);
+  EXPECT_DOUBLE_EQ(both.high, p.b);
 }
 
 }  // namespace

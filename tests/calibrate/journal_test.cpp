@@ -50,6 +50,38 @@ TEST(Journal, EvaluationsRoundTripBitForBit) {
   EXPECT_FALSE(parse_evaluation("energetic=0.5\n").has_value());
 }
 
+TEST(Journal, CorNoteRoundTripsAndAnEntryWithoutOneReadsAsEmpty) {
+  Evaluation ev = sample();
+  ev.energetic = Evaluation::kNaN;
+  ev.cor_note = "energetic: restitution_work_negative; kinematic_centroid: no_centroid_approach";
+  const std::string text = format_evaluation(ev);
+  const auto back = parse_evaluation(text);
+  ASSERT_TRUE(back.has_value());
+  EXPECT_EQ(back->cor_note, ev.cor_note);
+  EXPECT_EQ(cor_note_code(*back, "energetic"), "restitution_work_negative");
+  EXPECT_EQ(cor_note_code(*back, "kinematic_centroid"), "no_centroid_approach");
+  EXPECT_EQ(cor_note_code(*back, "kinetic"), "");
+  // An entry written before cor_note existed: everything up to and including steps.
+  const std::string old = text.substr(0, text.find("cor_note="));
+  const auto old_back = parse_evaluation(old);
+  ASSERT_TRUE(old_back.has_value());
+  EXPECT_EQ(old_back->cor_note, "");
+  EXPECT_EQ(old_back->steps, ev.steps);
+  // A line break in a note would end the field: it is written as a space.
+  ev.cor_note = "energetic: a\nb";
+  EXPECT_EQ(parse_evaluation(format_evaluation(ev))->cor_note, "energetic: a b");
+}
+
+TEST(Journal, CompletedCorNoteExplainsEveryNanCor) {
+  Evaluation ev = sample();  // kinematic_centroid is NaN, with no note
+  ev.energetic = Evaluation::kNaN;
+  ev.cor_note = "energetic: synthetic_invalid";
+  complete_cor_note(ev);
+  EXPECT_EQ(ev.cor_note, "energetic: synthetic_invalid; kinematic_centroid: no_reason_given");
+  complete_cor_note(ev);  // idempotent
+  EXPECT_EQ(ev.cor_note, "energetic: synthetic_invalid; kinematic_centroid: no_reason_given");
+}
+
 TEST(Journal, ReopenedJournalFindsRecordedEntriesAndDropsTemporaries) {
   const auto dir = testing::scratch_dir("Journal.Reopen");
   std::string message;

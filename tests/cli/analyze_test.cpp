@@ -93,6 +93,28 @@ TEST(AnalyzeCommand, TableNamesEveryFigure) {
     EXPECT_NE(r.out.find(s), std::string::npos) << s;
 }
 
+TEST(AnalyzeCommand, ACorWithoutAValueCarriesItsReasonInJsonAndTable) {
+  // f_s = 8 turns Eq. 27's C negative through most of the compression (tests/analysis/cor_note_test.cpp).
+  const fs::path dir = write_folder("analyze_note");
+  const auto r = run_cordem("analyze " + dir.string() + " --json --friction 8");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto& c = nlohmann::json::parse(r.out)["collisions"][0];
+  EXPECT_TRUE(c["cor"]["energetic"].is_null());
+  EXPECT_EQ(c["cor"]["energetic_note"], "compression_work_nonnegative");
+  EXPECT_FALSE(c["cor"]["energetic_note_text"].get<std::string>().empty());
+  EXPECT_NEAR(c["cor"]["energetic_direct_work"].get<double>(), kCase.e, 0.01 * kCase.e);
+  const auto t = run_cordem("analyze " + dir.string() + " --friction 8");
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  EXPECT_NE(t.out.find("no value (compression_work_nonnegative)"), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("note: energetic has no value (compression_work_nonnegative)"), std::string::npos) << t.out;
+  // With the contact's own f_s every figure has a value and the note is null.
+  const auto ok = run_cordem("analyze " + dir.string() + " --json --friction 0.372");
+  ASSERT_EQ(ok.exit_code, 0) << ok.err;
+  const auto& d = nlohmann::json::parse(ok.out)["collisions"][0];
+  EXPECT_TRUE(d["cor"]["energetic_note"].is_null());
+  EXPECT_TRUE(d["cor"]["notes"].empty());
+}
+
 TEST(AnalyzeCommand, ReadsLiggghtsAndEdem) {
   const auto l = run_cordem("analyze --format liggghts " +
                             (source_dir() / "tests/data/analysis/liggghts_head_on/in.head_on").string() + " --json");

@@ -4,6 +4,12 @@ cordem_test_binary(cordem_scene_tests
   LABELS cli)
 add_dependencies(cordem_scene_tests cordem)
 
+# The camera's w_Y on known rotations and a grain in free flight: no collision, fast.
+cordem_test_binary(cordem_camera_tests
+  SOURCES camera_test.cpp
+  DEPS cordem_scene
+  LABELS unit physics)
+
 # The rig solves run several slides each: the slowest tests of the suite.
 cordem_test_binary(cordem_collision_tests
   SOURCES collision_test_test.cpp
