@@ -143,10 +143,11 @@ void paper_method(ConditionResult& result, const MethodOptions& options, StageLo
     g.f_a = mean_sd(targets(sets[off], options.cor)).mean;
     g.f_b = mean_sd(targets(sets[off + 1], options.cor)).mean;
     g.next = golden_next(range, pts, g.f_a, g.f_b);
+    const std::size_t first_stage = result.stages.size() - sets.size();
     for (const auto& [f, k] : {std::pair{g.f_a, off}, std::pair{g.f_b, off + 1}})
       if (std::isnan(f))
-        remarks.push_back(fmt::format("golden iteration {}: no valid repeat at {}, which counts as the point "
-                                      "farther from a fixed point", it, no_value_label(result.stages[result.stages.size() - sets.size() + k], options.cor)));
+        remarks.push_back(fmt::format("golden iteration {}: no valid repeat at {}, which counts as the point farther "
+                                      "from a fixed point", it, no_value_label(result.stages[first_stage + k], options.cor)));
     result.golden.push_back(g);
     range = g.next;
   }
@@ -326,7 +327,8 @@ InvalidRepeats invalid_repeats(const std::vector<StageResult>& stages, CorDefini
       ++count[code.empty() ? "no_reason_given" : code];
     }
   out.reasons.assign(count.begin(), count.end());
-  std::stable_sort(out.reasons.begin(), out.reasons.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
+  std::stable_sort(out.reasons.begin(), out.reasons.end(),
+                   [](const auto& a, const auto& b) { return a.second > b.second; });
   return out;
 }
 

@@ -337,8 +337,8 @@ std::string report_md(const CampaignInputs& inputs, const CampaignOptions& optio
     out += fmt::format("\n### {} deg, {} m/s\n\n{}\n\n", r.condition.impact_angle_deg, r.condition.impact_velocity_m_s,
                        r.message);
     const InvalidRepeats inv = invalid_repeats(r.stages, m.cor);
-    out += inv.invalid == 0 ? fmt::format("Every one of the {} simulations has a {} COR.\n\n", inv.total, to_string(m.cor))
-                            : fmt::format("{} of the {} simulations have no {} COR ({}); each mean is over the valid "
+    out += inv.invalid == 0 ? fmt::format("All {} simulations have a value of the `{}` COR.\n\n", inv.total, to_string(m.cor))
+                            : fmt::format("{} of the {} simulations have no `{}` COR ({}); each mean is over the valid "
                                           "repeats.\n\n", inv.invalid, inv.total, to_string(m.cor), reasons_text(inv));
     if (!r.golden.empty()) {
       out += "| iteration | range | a | F(a) | b | F(b) | next range |\n|---|---|---|---|---|---|---|\n";

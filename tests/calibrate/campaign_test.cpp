@@ -325,7 +325,7 @@ TEST(CampaignRunner, EveryEmptyCorInTraceHasItsReasonAndTheOutputsCountTheInvali
     EXPECT_EQ(ivc.number(row, ivc.column("energetic_direct_work_valid")), 4.0);
   }
   const std::string report = testing::slurp(dir / "report.md");
-  EXPECT_NE(report.find("simulations have no energetic COR (synthetic_invalid x "), std::string::npos);
+  EXPECT_NE(report.find("simulations have no `energetic` COR (synthetic_invalid x "), std::string::npos);
 }
 
 TEST(CampaignRunner, SecondRunTakesEverythingFromTheJournalAndWritesTheSameFiles) {

@@ -98,7 +98,8 @@ TEST(AnalyzeCommand, ACorWithoutAValueCarriesItsReasonInJsonAndTable) {
   const fs::path dir = write_folder("analyze_note");
   const auto r = run_cordem("analyze " + dir.string() + " --json --friction 8");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto& c = nlohmann::json::parse(r.out)["collisions"][0];
+  const auto parsed = nlohmann::json::parse(r.out);
+  const auto& c = parsed["collisions"][0];
   EXPECT_TRUE(c["cor"]["energetic"].is_null());
   EXPECT_EQ(c["cor"]["energetic_note"], "compression_work_nonnegative");
   EXPECT_FALSE(c["cor"]["energetic_note_text"].get<std::string>().empty());
@@ -110,7 +111,8 @@ TEST(AnalyzeCommand, ACorWithoutAValueCarriesItsReasonInJsonAndTable) {
   // With the contact's own f_s every figure has a value and the note is null.
   const auto ok = run_cordem("analyze " + dir.string() + " --json --friction 0.372");
   ASSERT_EQ(ok.exit_code, 0) << ok.err;
-  const auto& d = nlohmann::json::parse(ok.out)["collisions"][0];
+  const auto parsed_ok = nlohmann::json::parse(ok.out);
+  const auto& d = parsed_ok["collisions"][0];
   EXPECT_TRUE(d["cor"]["energetic_note"].is_null());
   EXPECT_TRUE(d["cor"]["notes"].empty());
 }

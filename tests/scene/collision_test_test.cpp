@@ -157,8 +157,16 @@ TEST(CollideCommand, JsonHasEveryDocumentedKey) {
   for (const char* key : {"/impact/velocity_m_s", "/impact/angle_deg", "/cor/energetic", "/cor/energetic_direct_work",
                           "/cor/kinematic", "/cor/kinematic_centroid", "/cor/kinetic", "/contact/duration_s",
                           "/contact/compression_s", "/contact/peak_normal_force_N", "/post/grain1/v", "/post/grain1/w",
-                          "/post/grain2/v", "/post/grain2/w", "/run/simulated_s", "/run/steps", "/run/wall_s"})
+                          "/post/grain2/v", "/post/grain2/w", "/run/simulated_s", "/run/steps", "/run/wall_s",
+                          "/post/grain1/camera_axis", "/post/grain2/camera_axis", "/cor/energetic_note",
+                          "/analysis/cor/energetic_note", "/analysis/cor/notes"})
     EXPECT_TRUE(j.contains(nlohmann::json::json_pointer(key))) << key;
+  for (const char* grain : {"grain1", "grain2"}) {
+    const int axis = j["post"][grain]["camera_axis"].get<int>();
+    EXPECT_TRUE(axis >= 1 && axis <= 3) << grain;
+  }
+  // The energetic COR has a value, or the reason why not beside it.
+  EXPECT_EQ(j["cor"]["energetic"].is_null(), !j["cor"]["energetic_note"].is_null());
   EXPECT_NEAR(j["impact"]["velocity_m_s"].get<double>(), 0.9, 0.018);
   EXPECT_NEAR(j["impact"]["angle_deg"].get<double>(), 60, 1.0);
   EXPECT_EQ(j["post"]["grain1"]["v"].size(), 3u);
@@ -172,6 +180,12 @@ TEST(CollideCommand, RepeatsReportMeanAndSd) {
   EXPECT_TRUE(j["cor"]["energetic"].contains("mean"));
   EXPECT_GT(j["cor"]["energetic"]["sd"].get<double>(), 0.0);  // perturbed poses differ
   EXPECT_EQ(j["post"]["grain1"]["v"]["mean"].size(), 3u);
+  // One camera axis and one energetic note per repeat; the mean is over the repeats that have a value.
+  EXPECT_EQ(j["post"]["grain1"]["camera_axis"].size(), 3u);
+  ASSERT_EQ(j["cor"]["energetic_note"].size(), 3u);
+  int noted = 0;
+  for (const auto& n : j["cor"]["energetic_note"]) noted += !n.is_null();
+  EXPECT_EQ(j["cor"]["energetic"]["valid"].get<int>(), 3 - noted);
 }
 
 TEST(CollideCommand, BadInputIsRefusedWithExitStatus2) {
