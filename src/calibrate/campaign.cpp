@@ -71,15 +71,19 @@ UnitIntervalDiagnosis diagnose_unit_interval(const std::vector<StageResult>& sta
   UnitIntervalDiagnosis d;
   std::map<double, const StageResult*> by_input;  // an input requested twice has the same repeats
   for (const auto& s : stages) by_input.emplace(s.input_cor, &s);
+  for (const auto& [input, s] : by_input) {
+    const MeanSd f = mean_sd(targets(s->repeats, cor));
+    const double se = std::isfinite(f.sd) ? f.sd / std::sqrt(static_cast<double>(f.valid)) : 0.0;
+    d.points.push_back({input, f, std::max(kDiagnosisTolerance, 2.0 * se)});
+  }
   int above = 0, below = 0;
   std::vector<std::string> within, missing;
-  for (const auto& [input, s] : by_input) {
-    d.points.push_back({input, mean_sd(targets(s->repeats, cor))});
-    const double g = d.points.back().f.mean - input;
-    if (!std::isfinite(g)) missing.push_back(no_value_label(*s, cor));
-    else if (g > kDiagnosisTolerance) ++above;
-    else if (g < -kDiagnosisTolerance) ++below;
-    else within.push_back(fmt::format("{:.4f}", input));
+  for (const auto& p : d.points) {
+    const double g = p.f.mean - p.input;
+    if (!std::isfinite(g)) missing.push_back(no_value_label(*by_input.at(p.input), cor));
+    else if (g > p.band) ++above;
+    else if (g < -p.band) ++below;
+    else within.push_back(fmt::format("{:.4f}", p.input));
   }
   d.sign_change = above > 0 && below > 0;
   const auto f_at = [&](double e) {
@@ -96,7 +100,7 @@ UnitIntervalDiagnosis diagnose_unit_interval(const std::vector<StageResult>& sta
     const UnitIntervalDiagnosis::Point* last = nullptr;
     for (const auto& p : d.points) {
       const double g = p.f.mean - p.input;
-      if (!std::isfinite(g) || std::abs(g) <= kDiagnosisTolerance) continue;
+      if (!std::isfinite(g) || std::abs(g) <= p.band) continue;
       if (last && (g > 0) != (last->f.mean - last->input > 0) && where.empty())
         where = fmt::format("between e = {:.4f} and {:.4f}", last->input, p.input);
       last = &p;
@@ -104,18 +108,17 @@ UnitIntervalDiagnosis diagnose_unit_interval(const std::vector<StageResult>& sta
     d.sentence = fmt::format("F(e) - e changes sign over (0, 1], {}, so F(e) = e somewhere there ({})", where, ends);
   } else if (above + below == 0) {
     d.sentence = valued == 0 ? "F(e) has no valid value at any evaluated input, so the sign of F(e) - e is unknown"
-                             : fmt::format("F(e) = e within {} at every evaluated input with a value ({})",
-                                           kDiagnosisTolerance, ends);
+                             : fmt::format("F(e) = e within two standard errors (at least {}) at every evaluated "
+                                           "input with a value ({})", kDiagnosisTolerance, ends);
   } else {
     d.sentence = below > 0 ? "F(e) - e does not change sign over (0, 1]: F < e everywhere (the grain-level contact "
                              "is damped more than the input says)"
                            : "F(e) - e does not change sign over (0, 1]: F > e everywhere (the grain-level contact "
                              "is damped less than the input says)";
-    d.sentence += fmt::format("; F(e) - e is {} beyond {} at {} of the {} inputs evaluated from {:.4f} to {:.4f} ({})",
-                              below > 0 ? "negative" : "positive", kDiagnosisTolerance, above + below, d.points.size(),
-                              d.points.front().input, d.points.back().input, ends);
-    if (!within.empty())
-      d.sentence += fmt::format("; within {} of e at e = {}", kDiagnosisTolerance, fmt::join(within, ", "));
+    d.sentence += fmt::format("; F(e) - e is {} beyond two standard errors at {} of the {} inputs evaluated from "
+                              "{:.4f} to {:.4f} ({})", below > 0 ? "negative" : "positive", above + below,
+                              d.points.size(), d.points.front().input, d.points.back().input, ends);
+    if (!within.empty()) d.sentence += fmt::format("; within the noise of e at e = {}", fmt::join(within, ", "));
   }
   if (!missing.empty()) d.sentence += fmt::format("; no valid repeat at e = {}", fmt::join(missing, ", "));
   return d;

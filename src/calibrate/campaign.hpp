@@ -98,14 +98,17 @@ InvalidRepeats invalid_repeats(const std::vector<StageResult>& stages, CorDefini
 struct UnitIntervalDiagnosis {
   struct Point {
     double input = 0.0;
-    MeanSd f;  ///< the target COR over the valid repeats
+    MeanSd f;           ///< the target COR over the valid repeats
+    double band = 0.0;  ///< |F(e) - e| up to this has no sign: two standard errors of f, at least kDiagnosisTolerance
   };
   std::vector<Point> points;
-  bool sign_change = false;  ///< F(e) - e beyond the tolerance with both signs
+  bool sign_change = false;  ///< F(e) - e beyond its band with both signs
   std::string sentence;      ///< what it shows, appended to the condition's message
 };
-/// |F(e) - e| below this counts as neither sign: the paper's three decimals, and F(1) = 1 of an
-/// undamped contact must not read as a sign change.
+/// The least band of the diagnosis: the paper's three decimals. Two standard errors of a mean over
+/// the repeats widen it, as fixed_points_in_range's band: at e = 1 the contact is undamped and F(1)
+/// should be 1 (the direct work integral gives it within 5e-5), while Eq. 30's sliding-ratio form
+/// scatters by up to 0.02 per repeat there; a mean within that noise of e must not read as a sign.
 inline constexpr double kDiagnosisTolerance = 1e-3;
 /// Inputs of the diagnosis requests `diagnose_low` and `diagnose_high`.
 inline constexpr double kDiagnoseLow = 0.05, kDiagnoseHigh = 1.0;

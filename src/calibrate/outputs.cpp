@@ -280,8 +280,8 @@ std::string summary_json(const CampaignInputs& inputs, const CampaignOptions& op
       Json points = Json::array();
       for (const auto& p : r.diagnosis->points)
         points.push_back({{"input_cor", p.input}, {"f_mean", jnum(p.f.mean)}, {"f_sd", jnum(p.f.sd)},
-                          {"valid", p.f.valid}, {"f_minus_e", jnum(p.f.mean - p.input)}});
-      c["diagnosis"] = {{"tolerance", kDiagnosisTolerance}, {"points", points}, {"sentence", r.diagnosis->sentence}};
+                          {"valid", p.f.valid}, {"f_minus_e", jnum(p.f.mean - p.input)}, {"band", p.band}});
+      c["diagnosis"] = {{"points", points}, {"sentence", r.diagnosis->sentence}};
     } else {
       c["sign_change_in_unit_interval"] = nullptr;
       c["diagnosis"] = nullptr;
@@ -358,10 +358,10 @@ std::string report_md(const CampaignInputs& inputs, const CampaignOptions& optio
     if (r.diagnosis) {
       out += fmt::format("\nF(e) - e at every evaluated input (sign change in (0, 1]: {}):\n\n",
                          r.diagnosis->sign_change ? "yes" : "no");
-      out += "| e | F(e) (mean of valid repeats) | F(e) - e | valid repeats |\n|---|---|---|---|\n";
+      out += "| e | F(e) (mean of valid repeats) | F(e) - e | no sign within | valid repeats |\n|---|---|---|---|---|\n";
       for (const auto& p : r.diagnosis->points)
-        out += fmt::format("| {} | {} | {} | {} |\n", fixed(p.input), fixed(p.f.mean), fixed(p.f.mean - p.input, 5),
-                           p.f.valid);
+        out += fmt::format("| {} | {} | {} | {} | {} |\n", fixed(p.input), fixed(p.f.mean), fixed(p.f.mean - p.input, 5),
+                           fixed(p.band, 5), p.f.valid);
     }
   }
   return out;

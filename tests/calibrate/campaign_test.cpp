@@ -257,11 +257,20 @@ TEST(Calibration, WithoutAFixedPointThePaperMethodSaysWhetherFMinusEChangesSignO
     const double slope = c.sign_change ? 0.3 : 0.5;
     for (const auto& p : pts) EXPECT_NEAR(p.f.mean, fixed + slope * (p.input - fixed), 1e-12) << p.input;
   }
+  // F(e) = e^2 < e below 1 and F(1) = 1, with repeat noise: at e = 1 F - e is within its two standard errors,
+  // which must not read as a sign change (the DEM's Eq. 30 scatters by ~0.01 around F(1) = 1).
+  const ConditionResult square = calibrate("synthetic-quadratic:k2=1,k1=0,k0=0,jitter=0.005", Method::paper, k60);
+  ASSERT_TRUE(square.diagnosis.has_value()) << square.message;
+  EXPECT_FALSE(square.diagnosis->sign_change) << square.message;
+  EXPECT_NE(square.message.find("F < e everywhere"), std::string::npos) << square.message;
+  EXPECT_NE(square.message.find("within the noise of e at e = 1.0000"), std::string::npos) << square.message;
+  EXPECT_GT(square.diagnosis->points.back().band, kDiagnosisTolerance);
   // F = e everywhere: neither sign.
   const ConditionResult identity = calibrate("synthetic-identity", Method::paper, k60);
   ASSERT_TRUE(identity.diagnosis.has_value());
   EXPECT_FALSE(identity.diagnosis->sign_change);
-  EXPECT_NE(identity.message.find("F(e) = e within 0.001 at every evaluated input"), std::string::npos)
+  EXPECT_NE(identity.message.find("F(e) = e within two standard errors (at least 0.001) at every evaluated input"),
+            std::string::npos)
       << identity.message;
 }
 
