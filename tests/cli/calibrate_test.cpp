@@ -148,10 +148,10 @@ TEST(CalibrateCli, KilledCampaignResumesToByteIdenticalOutputsRunningOnlyWhatWas
   const std::string model = "synthetic-quadratic:noise=0.01,delay_ms=40";
   const auto reference = run_cordem(small_campaign(c, model, dir / "reference", 2));
   ASSERT_EQ(reference.exit_code, 0) << reference.err;
-  // 60 deg has a fixed point in its range (verification runs), 40 deg has none:
-  // 3 x (1 + 2 + 3 - 1 + 1) + 3 x (1 + 2 + 3 - 1).
+  // 60 deg has a fixed point in its range (verification runs), 40 deg has none (the two diagnosis inputs run):
+  // 3 x (1 + 2 + 3 - 1 + 1) + 3 x (1 + 2 + 3 - 1 + 2).
   const long total = timing(dir / "reference")["simulations_run"].get<long>();
-  ASSERT_EQ(total, 33);
+  ASSERT_EQ(total, 39);
 
   const fs::path out = dir / "killed";
   const pid_t pid = spawn_cordem(small_campaign(c, model, out, 2));

@@ -36,6 +36,7 @@ Table read_table(const fs::path& p) {
     std::vector<std::string> fields;
     std::stringstream ss(line);
     for (std::string f; std::getline(ss, f, ',');) fields.push_back(f);
+    if (!line.empty() && line.back() == ',') fields.emplace_back();  // getline drops an empty last field
     if (t.header.empty()) t.header = fields;
     else t.rows.push_back(fields);
   }
@@ -68,6 +69,10 @@ TEST(SweepCli, ExampleTableHasOneRowPerGridPointAndRepeatInGridOrder) {
     // The impulse-form e_E is empty (not available) where the analyser cannot split the impulse.
     for (const char* c : {"energetic_direct_work", "kinematic", "kinetic", "v1x", "w2y", "steps"}) {
       EXPECT_TRUE(std::isfinite(t.number(i, c))) << c << " row " << i;
+    }
+    // ... and then says why in the same row.
+    if (t.rows[i][t.column("energetic")].empty()) {
+      EXPECT_NE(t.rows[i][t.column("cor_note")].find("energetic: "), std::string::npos) << "row " << i;
     }
   }
 }
