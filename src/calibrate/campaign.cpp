@@ -24,6 +24,7 @@
 #include <set>
 #include <stdexcept>
 #include <thread>
+#include <tuple>
 
 namespace cordem::calibrate {
 
@@ -119,6 +120,21 @@ UnitIntervalDiagnosis diagnose_unit_interval(const std::vector<StageResult>& sta
                               "{:.4f} to {:.4f} ({})", below > 0 ? "negative" : "positive", above + below,
                               d.points.size(), d.points.front().input, d.points.back().input, ends);
     if (!within.empty()) d.sentence += fmt::format("; within the noise of e at e = {}", fmt::join(within, ", "));
+  }
+  // What the model says about the damping (scene::PairDamping): with k > 1 every grain-grain touch is damped more
+  // than one contact of the input COR, which pulls F below e wherever it acts.
+  std::vector<double> k;
+  std::set<std::pair<double, std::size_t>> seen;
+  for (const auto& s : stages)
+    for (std::size_t r = 0; r < s.repeats.evaluations.size(); ++r)
+      if (seen.insert({s.input_cor, r}).second) k.push_back(s.repeats.evaluations[r].damping_scale_k);
+  d.damping_scale_k = mean_sd(k);
+  if (d.damping_scale_k.valid > 0) {
+    const MeanSd& m = d.damping_scale_k;
+    d.sentence += fmt::format("; damping scale k (grain-level damping ratio over the input's) {:.3f} +- {:.3f} over "
+                              "{} simulations", m.mean, std::isfinite(m.sd) ? m.sd : 0.0, m.valid);
+    if (m.mean > 1.0) d.sentence += ": k > 1 damps each grain-grain touch more than one contact of the input COR";
+    if (m.mean < 1.0) d.sentence += ": k < 1 damps each grain-grain touch less than one contact of the input COR";
   }
   if (!missing.empty()) d.sentence += fmt::format("; no valid repeat at e = {}", fmt::join(missing, ", "));
   return d;
@@ -288,7 +304,8 @@ std::pair<double, double> golden_minimum(F f, double low, double high, int itera
 constexpr double kReferenceCameraCentreMs = 1.5;
 
 std::string pose_variant(double pitch_deg, double camera_centre_ms) {
-  return fmt::format("pitch={},pitch2={},camera-centre={}", io::format_double(pitch_deg), io::format_double(pitch_deg),
+  // ";" between options: the variant is a CSV cell of trace.csv.
+  return fmt::format("pitch={};pitch2={};camera-centre={}", io::format_double(pitch_deg), io::format_double(pitch_deg),
                      io::format_double(camera_centre_ms));
 }
 
@@ -464,9 +481,10 @@ InvalidRepeats invalid_repeats(const std::vector<StageResult>& stages, CorDefini
 }
 
 long ConditionResult::simulations() const {
-  std::set<std::pair<double, std::size_t>> distinct;
+  // The model variant is part of a simulation (the measured method evaluates one COR at several poses).
+  std::set<std::tuple<double, std::string, std::size_t>> distinct;
   for (const auto& s : stages)
-    for (std::size_t r = 0; r < s.repeats.evaluations.size(); ++r) distinct.insert({s.input_cor, r});
+    for (std::size_t r = 0; r < s.repeats.evaluations.size(); ++r) distinct.insert({s.input_cor, s.variant, r});
   return static_cast<long>(distinct.size());
 }
 

@@ -123,6 +123,7 @@ struct UnitIntervalDiagnosis {
     double band = 0.0;  ///< |F(e) - e| up to this has no sign: two standard errors of f, at least kDiagnosisTolerance
   };
   std::vector<Point> points;
+  MeanSd damping_scale_k;    ///< Evaluation::damping_scale_k over the condition's simulations (none: NaN)
   bool sign_change = false;  ///< F(e) - e beyond its band with both signs
   std::string sentence;      ///< what it shows, appended to the condition's message
 };

@@ -21,7 +21,7 @@ struct Condition {
   double kinematic_cor_mean = 0.0;   ///< measured kinematic COR e_K (mean of the experiment's repeats)
   double kinematic_cor_stdev = 0.0;
   long line = 0;                     ///< line in the conditions file, for messages; not an input
-  /// Extra model options of one simulation request ("name=value,..."; the measured calibration's pose and camera),
+  /// Extra model options of one simulation request ("name=value;..."; the measured calibration's pose and camera),
   /// applied on top of the model's own; "" for none. Part of the simulation's key when given.
   std::string model_variant;
 };
@@ -39,6 +39,10 @@ struct Evaluation {
   std::array<double, 3> v2{kNaN, kNaN, kNaN};
   std::array<double, 3> w2{kNaN, kNaN, kNaN};
   std::int64_t steps = 0;               ///< time steps simulated (for cost accounting)
+  /// Most grain-grain element pairs in contact at one step (a count; NaN in journal entries older than it).
+  double pairs_max = kNaN;
+  /// Grain-level damping ratio over the input's, impulse-weighted (scene::PairDamping::damping_scale_k).
+  double damping_scale_k = kNaN;
   /// Why a COR above is NaN: "<field>: <code>" per such COR, joined by "; " (e.g. "energetic:
   /// restitution_work_negative"; the codes are docs/analysis.md's). Empty when every COR has a value.
   std::string cor_note;

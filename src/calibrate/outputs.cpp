@@ -141,7 +141,7 @@ std::string trace_csv(const std::vector<ConditionResult>& results) {
   std::string out = io::csv_line({"impact_angle_deg", "impact_velocity_m_s", "stage", "input_cor", "repeat", "seed",
                                   "energetic", "energetic_direct_work", "kinematic", "kinematic_centroid", "kinetic",
                                   "v1x", "v1y", "v1z", "w1x", "w1y", "w1z", "v2x", "v2y", "v2z", "w2x", "w2y", "w2z",
-                                  "steps", "key", "model_variant", "cor_note"});
+                                  "steps", "key", "model_variant", "pairs_max", "damping_scale_k", "cor_note"});
   for (const auto& r : results)
     for (const auto& s : r.stages)
       for (std::size_t i = 0; i < s.repeats.evaluations.size(); ++i) {
@@ -156,6 +156,9 @@ std::string trace_csv(const std::vector<ConditionResult>& results) {
         row.push_back(std::to_string(e.steps));
         row.push_back(i < s.repeats.keys.size() ? s.repeats.keys[i] : "");
         row.push_back(s.variant);
+        // Added after the first campaigns: at the end, so existing columns keep their positions.
+        row.push_back(num(e.pairs_max));
+        row.push_back(num(e.damping_scale_k));
         row.push_back(e.cor_note);
         out += io::csv_line(row);
       }
@@ -327,7 +330,9 @@ std::string summary_json(const CampaignInputs& inputs, const CampaignOptions& op
       for (const auto& p : r.diagnosis->points)
         points.push_back({{"input_cor", p.input}, {"f_mean", jnum(p.f.mean)}, {"f_sd", jnum(p.f.sd)},
                           {"valid", p.f.valid}, {"f_minus_e", jnum(p.f.mean - p.input)}, {"band", p.band}});
-      c["diagnosis"] = {{"points", points}, {"sentence", r.diagnosis->sentence}};
+      const MeanSd& k = r.diagnosis->damping_scale_k;
+      c["diagnosis"] = {{"points", points}, {"sentence", r.diagnosis->sentence},
+                        {"damping_scale_k", {{"mean", jnum(k.mean)}, {"sd", jnum(k.sd)}, {"valid", k.valid}}}};
     } else {
       c["sign_change_in_unit_interval"] = nullptr;
       c["diagnosis"] = nullptr;

@@ -5,6 +5,7 @@
 // condition and repeat; every input COR restarts from that state, which equals a full run bit for bit
 // (reuse=0 runs every simulation in full instead).
 #include "calibrate/forward_model.hpp"
+#include "contact/options.hpp"
 #include "core/error.hpp"
 #include "scene/collision_options.hpp"
 #include "scene/collision_test.hpp"
@@ -26,10 +27,10 @@ class DemModel {
   DemModel(scene::CollisionTestConfig base, bool reuse_approach)
       : base_(std::move(base)), reuse_approach_(reuse_approach) {}
 
-  /// Applies "name=value,..." collision-test options (scene::collision_options()).
+  /// Applies "name=value;..." collision-test options (scene::collision_options()).
   static void apply_options(scene::CollisionTestConfig& config, const std::string& options, const std::string& source) {
     std::stringstream items(options);
-    for (std::string item; std::getline(items, item, ',');) {
+    for (std::string item; std::getline(items, item, ';');) {
       if (item.empty()) continue;
       const auto eq = item.find('=');
       if (eq == std::string::npos) throw InputError(source, 0, item, "expected name=value");
@@ -68,6 +69,8 @@ class DemModel {
     e.v2 = {r.post_v2.x(), r.post_v2.y(), r.post_v2.z()};
     e.w2 = {r.post_w2.x(), r.post_w2.y(), r.post_w2.z()};
     e.steps = static_cast<std::int64_t>(r.steps);
+    e.pairs_max = r.max_pairs;
+    e.damping_scale_k = r.damping_scale_k;
     for (const char* cor : calibrate::kEvaluationCors)
       if (const analysis::CorNote* note = r.collision.cor.note(cor))
         e.cor_note += fmt::format("{}{}: {}", e.cor_note.empty() ? "" : "; ", cor, note->code);

@@ -2,6 +2,7 @@
 // SPDX-FileCopyrightText: cordem developers
 #include "scene/collision_options.hpp"
 
+#include "contact/options.hpp"
 #include "core/error.hpp"
 #include "io/csv.hpp"
 
@@ -126,6 +127,15 @@ std::vector<OptionRule> make_rules() {
   rules.push_back({{"scatter-pitch", "Repeats, direct mode: sd of the long axis' turn about Y, deg"},
                    [](C& c, const std::string& v) { c.perturbation.pitch_sd_deg = scatter(v); },
                    [](const C& c) { return number_text(c.perturbation.pitch_sd_deg); }});
+  rules.push_back({{"damping", "Mass in the contact dashpots: edem (clump masses, default), contact-point, contact-point-shared, "
+                               "element, sphere-share (docs/collision-test.md, \"Damping of clump contacts\")"},
+                   [](C& c, const std::string& v) {
+                     const auto rule = contact::parse_damping_mass(v);
+                     if (!rule)
+                       throw std::invalid_argument(fmt::format("unknown rule '{}' (known: {})", v, contact::kDampingMassNames));
+                     c.damping = *rule;
+                   },
+                   [](const C& c) { return std::string(contact::to_string(c.damping)); }});
   rules.push_back({{"camera-centre", "Centre of the camera window after separation, ms (Eq. 37-40; the window is --post-window long)"},
                    [](C& c, const std::string& v) {
                      const double ms = parse_number(v);

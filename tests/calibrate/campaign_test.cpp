@@ -31,9 +31,11 @@ ConditionEvaluator direct(const ForwardModelInfo& model, const Condition& c, int
     std::vector<RepeatSet> out;
     for (const auto& req : requests) {
       RepeatSet set;
+      Condition with_variant = c;
+      with_variant.model_variant = req.variant;
       for (int r = 0; r < repeats; ++r) {
         set.seeds.push_back(repeat_seed(seed, c, r));
-        set.evaluations.push_back(model.evaluate(c, req.input_cor, r, set.seeds.back()));
+        set.evaluations.push_back(model.evaluate(with_variant, req.input_cor, r, set.seeds.back()));
         ++count;
       }
       out.push_back(set);
@@ -74,6 +76,48 @@ TEST(Calibration, BothMethodsFindThePapersFixedPointOfANoisyQuadraticModel) {
     ASSERT_NE(r.stage("kinematic_input"), nullptr);
     ASSERT_NE(r.stage("calibrated_input"), nullptr);
     EXPECT_DOUBLE_EQ(r.stage("calibrated_input")->input_cor, r.value);
+  }
+}
+
+// Measurements made by the closed-form impact model itself at a known COR, pitch and camera window: the measured
+// method must find all three, and its verification must put every value inside (it reproduces them exactly).
+TEST(Calibration, MeasuredMethodRecoversTheCorPitchAndCameraWindowThatMadeTheMeasurements) {
+  struct Truth {
+    double angle, speed, e, pitch, camera_ms;
+  };
+  for (const Truth& t : {Truth{60, 0.9, 0.62, 18.0, 6.0}, Truth{40, 0.9, 0.45, 14.0, 9.0}, Truth{60, 1.7, 0.8, 21.0, 4.0}}) {
+    const SyntheticImpact s = synthetic_impact(t.e, t.pitch, t.camera_ms * 1e-3, t.angle, t.speed);
+    MethodOptions o;
+    o.method = Method::measured;
+    o.repeats = 1;
+    for (int g = 1; g <= 2; ++g) {
+      GrainMeasurement m;
+      m.impact_angle_deg = t.angle;
+      m.impact_velocity_m_s = t.speed;
+      m.grain = g;
+      m.vx = {std::abs(s.vx), 0.01};
+      m.vy = {0.01, 0.01};
+      m.vz = {std::abs(s.vz), 0.01};
+      m.wy = {std::abs(s.wy), 2.0};
+      o.measurements.push_back(m);
+    }
+    const Condition c = condition(t.angle, t.speed, 0.4);
+    long n = 0;
+    const ForwardModelInfo model = make_forward_model("synthetic-impact", {});
+    const ConditionResult r = calibrate_condition(c, o, direct(model, c, 1, 1, n), 1);
+    ASSERT_EQ(r.status, CalibrationStatus::ok) << r.message;
+    ASSERT_TRUE(r.measured.has_value());
+    // Golden sections of 6-10 reductions on ranges of 0.06-1 wide end within a few thousandths of the optimum.
+    EXPECT_NEAR(r.value, t.e, 0.005) << t.angle << " " << t.speed;
+    EXPECT_NEAR(r.measured->pitch_deg, t.pitch, 0.1);
+    // V_Z depends on the window alone here: g dt = 0.01 m/s needs 1 ms, so the window is found to far better.
+    EXPECT_NEAR(r.measured->camera_centre_ms, t.camera_ms, 1e-6);
+    EXPECT_EQ(r.measured->inside(), 8);  // V_Y: the impact leaves it at 0, inside 0.01 +- 2 x 0.01
+    EXPECT_LT(r.measured->mean_relative_error(), 0.01);
+    EXPECT_LT(r.ci.low, r.value);
+    EXPECT_GT(r.ci.high, r.value);
+    ASSERT_NE(r.stage("calibrated_input"), nullptr);
+    EXPECT_EQ(r.stage("calibrated_input")->variant, r.measured->variant);
   }
 }
 
@@ -256,6 +300,26 @@ TEST(Calibration, WithoutAFixedPointThePaperMethodSaysWhetherFMinusEChangesSignO
     const double fixed = c.sign_change ? 0.9 : (c.says[2] == '>' ? 2.0 : -0.5);
     const double slope = c.sign_change ? 0.3 : 0.5;
     for (const auto& p : pts) EXPECT_NEAR(p.f.mean, fixed + slope * (p.input - fixed), 1e-12) << p.input;
+  }
+  // A model that reports the damping scale k (the DEM does, scene::PairDamping): the message quotes it.
+  {
+    const ForwardModelInfo base = make_forward_model("synthetic-affine:fixed=-0.5,slope=0.5", {});
+    ForwardModelInfo with_k;
+    with_k.identity = base.identity;
+    with_k.evaluate = [base](const Condition& c, double e, int repeat, std::uint64_t seed) {
+      Evaluation ev = base.evaluate(c, e, repeat, seed);
+      ev.damping_scale_k = e < 1.0 ? 1.5 + 0.1 * repeat : Evaluation::kNaN;  // nothing is damped at e = 1
+      return ev;
+    };
+    long n = 0;
+    const ConditionResult r = calibrate_condition(k60, MethodOptions{}, direct(with_k, k60, 5, 1, n), 1);
+    ASSERT_TRUE(r.diagnosis.has_value());
+    EXPECT_NEAR(r.diagnosis->damping_scale_k.mean, 1.7, 1e-12);  // repeats 0..4: 1.5 .. 1.9
+    EXPECT_EQ(r.diagnosis->damping_scale_k.valid, static_cast<int>(r.simulations()) - 5);
+    EXPECT_NE(r.message.find("F < e everywhere"), std::string::npos) << r.message;
+    EXPECT_NE(r.message.find("damping scale k (grain-level damping ratio over the input's) 1.700 +- 0.142"),
+              std::string::npos) << r.message;
+    EXPECT_NE(r.message.find("k > 1 damps each grain-grain touch more"), std::string::npos) << r.message;
   }
   // F(e) = e^2 < e below 1 and F(1) = 1, with repeat noise: at e = 1 F - e is within its two standard errors,
   // which must not read as a sign change (the DEM's Eq. 30 scatters by ~0.01 around F(1) = 1).

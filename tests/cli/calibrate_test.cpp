@@ -9,6 +9,8 @@
 #include <csignal>
 #include <chrono>
 #include <sys/wait.h>
+#include <set>
+#include <sstream>
 #include <thread>
 #include <unistd.h>
 
@@ -64,6 +66,54 @@ TEST(CalibrateCli, DefaultModelNeedsTheDemModelAndSaysSo) {
   const auto r = run_cordem("calibrate --progress none --out " + (dir / "out").string());
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("the DEM forward model (the collision test) is not available"), std::string::npos) << r.err;
+}
+
+TEST(CalibrateCli, DemDampingRuleEntersTheModelIdentityAndTheTrace) {
+  const auto models = run_cordem("calibrate --list-models");
+  if (models.out.find("dem\n") == std::string::npos) GTEST_SKIP() << "the DEM forward model is not registered";
+  const auto dir = scratch_dir("CalibrateCli.DemDamping");
+  const auto c = write(dir / "conditions.csv",
+                       "impact_angle_deg,impact_velocity_m_s,kinematic_cor_mean,kinematic_cor_stdev\n60,0.9,0.438,0.039\n");
+  // Direct mode, one repeat, one golden iteration: five short collisions per run.
+  const auto run = [&](const std::string& model, const fs::path& out) {
+    const auto r = run_cordem("calibrate --conditions " + c.string() + " --model " + model +
+                              " --repeats 1 --golden-iterations 1 --sweep-points 3 --bootstrap 0 --progress none"
+                              " --jobs 1 --out " + out.string());
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return nlohmann::json::parse(slurp(out / "summary.json"))["model"].get<std::string>();
+  };
+  const std::string plain = run("dem:mode=direct", dir / "edem");
+  const std::string shared = run("dem:mode=direct,damping=contact-point-shared", dir / "shared");
+  // The rule is part of the identity, so another rule must change every key.
+  EXPECT_NE(plain.find(";damping=edem"), std::string::npos) << plain;
+  EXPECT_NE(shared.find(";damping=contact-point-shared"), std::string::npos) << shared;
+  // The simulation keys (trace.csv's key column) of the two runs share nothing.
+  const auto keys = [](const fs::path& out) {
+    std::istringstream in(slurp(out / "trace.csv"));
+    std::string line;
+    std::getline(in, line);
+    EXPECT_EQ(line.substr(line.rfind(",steps,key")), ",steps,key,model_variant,pairs_max,damping_scale_k,cor_note");
+    std::set<std::string> found;
+    while (std::getline(in, line)) {
+      std::vector<std::string> fields;
+      std::istringstream row(line);
+      for (std::string f; std::getline(row, f, ',');) fields.push_back(f);
+      if (!line.empty() && line.back() == ',') fields.emplace_back();  // an empty cor_note
+      EXPECT_EQ(fields.size(), 29u) << line;
+      if (fields.size() == 29u) {
+        found.insert(fields[24]);
+        EXPECT_GE(std::stod(fields[26]), 1.0) << "pairs_max of a collision";
+      }
+    }
+    return found;
+  };
+  const auto a = keys(dir / "edem"), b = keys(dir / "shared");
+  EXPECT_FALSE(a.empty());
+  for (const auto& k : a) EXPECT_EQ(b.count(k), 0u) << k;
+  const auto bad = run_cordem("calibrate --conditions " + c.string() + " --model dem:damping=clump --out " +
+                              (dir / "bad").string());
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("unknown rule 'clump'"), std::string::npos) << bad.err;
 }
 
 TEST(CalibrateCli, CorOutsideZeroOneExitsTwoNamingFileAndLine) {
@@ -191,6 +241,56 @@ TEST(CalibrateCli, ChangedInputInvalidatesTheJournalWithAClearMessage) {
   EXPECT_NE(r.err.find("was recorded for different inputs (changed: conditions_sha256)"), std::string::npos) << r.err;
   EXPECT_EQ(timing(dir / "out")["simulations_from_journal"], 0);
   EXPECT_EQ(timing(dir / "out")["journal_invalidated"], true);
+}
+
+}  // namespace
+}  // namespace cordem::testing
+
+namespace cordem::testing {
+namespace {
+
+// The measured calibration with the DEM model at the paper's 60 deg / 0.9 m/s: its summary names the `cordem collide`
+// line of its verification, and that line must give back the campaign's energetic COR (issue 14 asks 0.005; the
+// same seeds make it the same bits) and the camera velocities of measured_comparison.csv.
+TEST(CalibrateCli, MeasuredCalibrationIsRerunByItsCollideCommand) {
+  const auto dir = scratch_dir("CalibrateCli.MeasuredRerun");
+  const auto c = write(dir / "conditions.csv",
+                       "impact_angle_deg,impact_velocity_m_s,kinematic_cor_mean,kinematic_cor_stdev\n60,0.9,0.438,0.039\n");
+  const auto r = run_cordem("calibrate --method measured --conditions " + c.string() +
+                            " --progress none --jobs 2 --out " + (dir / "out").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto summary = nlohmann::json::parse(slurp(dir / "out" / "summary.json"));
+  const auto& m = summary["conditions"][0]["measured"];
+  const std::string command = m["collide_command"].get<std::string>();
+  ASSERT_EQ(command.rfind("cordem ", 0), 0u) << command;
+  const auto rerun = run_cordem(command.substr(7) + " --json");
+  ASSERT_EQ(rerun.exit_code, 0) << rerun.err;
+  const auto j = nlohmann::json::parse(rerun.out);
+  EXPECT_NEAR(j["cor"]["energetic"]["mean"].get<double>(), m["energetic_cor"].get<double>(), 0.005);
+  EXPECT_EQ(j["cor"]["energetic"]["mean"].get<double>(), m["energetic_cor"].get<double>());
+  // The campaign compares mean magnitudes; V_X and w_Y keep one sign over these repeats, so |mean| is that.
+  std::istringstream rows(slurp(dir / "out" / "measured_comparison.csv"));
+  std::string line;
+  std::getline(rows, line);
+  int compared = 0;
+  while (std::getline(rows, line)) {
+    std::vector<std::string> f;
+    std::istringstream cells(line);
+    for (std::string cell; std::getline(cells, cell, ',');) f.push_back(cell);
+    ASSERT_EQ(f.size(), 10u) << line;
+    const std::string grain = "grain" + f[2];
+    const double simulated = std::stod(f[4]);
+    double rerun_value = std::nan("");
+    if (f[3] == "vx") rerun_value = std::abs(j["post"][grain]["v"]["mean"][0].get<double>());
+    if (f[3] == "vz") rerun_value = std::abs(j["post"][grain]["v"]["mean"][2].get<double>());
+    if (f[3] == "wy") rerun_value = std::abs(j["post"][grain]["w"]["mean"][1].get<double>());
+    if (f[3] == "vy") continue;  // the campaign averages |V_Y| per repeat, collide.json signed values
+    EXPECT_NEAR(rerun_value, simulated, 1e-9 * std::max(1.0, simulated)) << line;
+    ++compared;
+  }
+  EXPECT_EQ(compared, 6);
+  // 8 values of this condition; the paper's EDEM run reached 65 of 72 over all nine, cordem's campaign 69.
+  EXPECT_GE(m["values_inside"].get<int>(), 7);
 }
 
 }  // namespace
