@@ -18,6 +18,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace cordem::calibrate {
@@ -47,15 +48,20 @@ struct MethodOptions {
   double initial_pitch_deg = 17.0;  ///< where the pose search starts (front-view long-axis angle)
 };
 
-/// Mean and sample standard deviation (NaN for fewer than 2 values).
+/// Mean and sample standard deviation of the valid (finite) values, and how many there were: a
+/// repeat whose COR has no value is left out, not allowed to blank the mean of the others. The
+/// mean is NaN without a valid value, the sd with fewer than 2.
 struct MeanSd {
   double mean = std::numeric_limits<double>::quiet_NaN();
   double sd = std::numeric_limits<double>::quiet_NaN();
+  int valid = 0;
 };
 MeanSd mean_sd(const std::vector<double>& values);
 
 /// One input COR to simulate for R repeats; `stage` names its role in trace.csv.
 struct StageRequest {
+  StageRequest(std::string stage_name, double cor, std::string model_variant = {})
+      : stage(std::move(stage_name)), input_cor(cor), variant(std::move(model_variant)) {}
   std::string stage;
   double input_cor = 0.0;
   std::string variant;  ///< model options of this request (Condition::model_variant)
@@ -100,6 +106,36 @@ struct GoldenIteration {
   Interval next;
 };
 
+/// Repeats whose target COR has no value, over distinct (input, repeat) simulations, with the
+/// reasons their cor_note gives, most frequent first (ties by name).
+struct InvalidRepeats {
+  int invalid = 0;
+  int total = 0;
+  std::vector<std::pair<std::string, int>> reasons;
+  std::string most_common() const { return reasons.empty() ? std::string() : reasons.front().first; }
+};
+InvalidRepeats invalid_repeats(const std::vector<StageResult>& stages, CorDefinition cor);
+
+/// The paper method's check when it finds no fixed point: F(e) - e at every evaluated input
+/// (the search's, the kinematic input's and two near the ends of (0, 1]), sorted by input.
+struct UnitIntervalDiagnosis {
+  struct Point {
+    double input = 0.0;
+    MeanSd f;           ///< the target COR over the valid repeats
+    double band = 0.0;  ///< |F(e) - e| up to this has no sign: two standard errors of f, at least kDiagnosisTolerance
+  };
+  std::vector<Point> points;
+  MeanSd damping_scale_k;    ///< Evaluation::damping_scale_k over the condition's simulations (none: NaN)
+  bool sign_change = false;  ///< F(e) - e beyond its band with both signs
+  std::string sentence;      ///< what it shows, appended to the condition's message
+};
+/// The least band of the diagnosis: the paper's three decimals. Two standard errors of a mean over
+/// the repeats widen it, as fixed_points_in_range's band: at e = 1 the contact is undamped and F(1)
+/// should be 1 (the direct work integral gives it within 5e-5), while Eq. 30's sliding-ratio form
+/// scatters by up to 0.02 per repeat there; a mean within that noise of e must not read as a sign.
+inline constexpr double kDiagnosisTolerance = 1e-3;
+/// Inputs of the diagnosis requests `diagnose_low` and `diagnose_high`.
+inline constexpr double kDiagnoseLow = 0.05, kDiagnoseHigh = 1.0;
 
 struct ConditionResult {
   Condition condition;
@@ -115,6 +151,7 @@ struct ConditionResult {
   std::vector<RobustStep> robust_steps;
   std::vector<StageResult> stages;  ///< every simulated input, in request order
   std::optional<MeasuredFit> measured;  ///< measured method only
+  std::optional<UnitIntervalDiagnosis> diagnosis;  ///< paper method without a fixed point only
   /// Simulations of this condition (distinct input and repeat pairs).
   long simulations() const;
   const StageResult* stage(std::string_view name) const;

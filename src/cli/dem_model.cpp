@@ -73,6 +73,9 @@ class DemModel {
     e.damping_scale_k = r.damping_scale_k;
     e.lever_arm_1 = r.lever_arm[0];
     e.lever_arm_2 = r.lever_arm[1];
+    for (const char* cor : calibrate::kEvaluationCors)
+      if (const analysis::CorNote* note = r.collision.cor.note(cor))
+        e.cor_note += fmt::format("{}{}: {}", e.cor_note.empty() ? "" : "; ", cor, note->code);
     return e;
   }
 
@@ -143,7 +146,8 @@ calibrate::ForwardModelInfo make_dem_model(const calibrate::ModelContext& ctx) {
     return model->evaluate(c, e, repeat, seed);
   };
   // Anything that changes results belongs in the identity (it keys the journal); reuse does not (tested bit-identical).
-  info.identity = fmt::format("dem-3;mode={};ff={};b={};grain={};dt={};sample={};post={};{}", mode,
+  // dem-4: w_Y from the camera axis followed frame by frame, and cor_note in every result (issue 14 items 5, 6).
+  info.identity = fmt::format("dem-4;mode={};ff={};b={};grain={};dt={};sample={};post={};{}", mode,
                               base.fast_forward ? 1 : 0, base.rig.b, base.grain->name, base.materials.time_step,
                               base.materials.sample_interval, base.post_window, scene::collision_options_identity(base));
   return info;

@@ -51,6 +51,38 @@ TEST(Journal, EvaluationsRoundTripBitForBit) {
   EXPECT_FALSE(parse_evaluation("energetic=0.5\n").has_value());
 }
 
+TEST(Journal, CorNoteRoundTripsAndAnEntryWithoutOneReadsAsEmpty) {
+  Evaluation ev = sample();
+  ev.energetic = Evaluation::kNaN;
+  ev.cor_note = "energetic: restitution_work_negative; kinematic_centroid: no_centroid_approach";
+  const std::string text = format_evaluation(ev);
+  const auto back = parse_evaluation(text);
+  ASSERT_TRUE(back.has_value());
+  EXPECT_EQ(back->cor_note, ev.cor_note);
+  EXPECT_EQ(cor_note_code(*back, "energetic"), "restitution_work_negative");
+  EXPECT_EQ(cor_note_code(*back, "kinematic_centroid"), "no_centroid_approach");
+  EXPECT_EQ(cor_note_code(*back, "kinetic"), "");
+  // An entry written before cor_note existed: everything up to and including steps.
+  const std::string old = text.substr(0, text.find("cor_note="));
+  const auto old_back = parse_evaluation(old);
+  ASSERT_TRUE(old_back.has_value());
+  EXPECT_EQ(old_back->cor_note, "");
+  EXPECT_EQ(old_back->steps, ev.steps);
+  // A line break in a note would end the field: it is written as a space.
+  ev.cor_note = "energetic: a\nb";
+  EXPECT_EQ(parse_evaluation(format_evaluation(ev))->cor_note, "energetic: a b");
+}
+
+TEST(Journal, CompletedCorNoteExplainsEveryNanCor) {
+  Evaluation ev = sample();  // kinematic_centroid is NaN, with no note
+  ev.energetic = Evaluation::kNaN;
+  ev.cor_note = "energetic: synthetic_invalid";
+  complete_cor_note(ev);
+  EXPECT_EQ(ev.cor_note, "energetic: synthetic_invalid; kinematic_centroid: no_reason_given");
+  complete_cor_note(ev);  // idempotent
+  EXPECT_EQ(ev.cor_note, "energetic: synthetic_invalid; kinematic_centroid: no_reason_given");
+}
+
 TEST(Journal, PairFieldsRoundTripAndOlderEntriesReadThemAsNaN) {
   Evaluation ev = sample();
   ev.pairs_max = 2;
@@ -94,7 +126,7 @@ TEST(TraceCsv, NewColumnsComeAfterEveryExistingOne) {
   EXPECT_EQ(header,
             "impact_angle_deg,impact_velocity_m_s,stage,input_cor,repeat,seed,energetic,energetic_direct_work,kinematic,"
             "kinematic_centroid,kinetic,v1x,v1y,v1z,w1x,w1y,w1z,v2x,v2y,v2z,w2x,w2y,w2z,steps,key,model_variant,"
-            "pairs_max,damping_scale_k,lever_arm_1,lever_arm_2");
+            "pairs_max,damping_scale_k,lever_arm_1,lever_arm_2,cor_note");
   const std::string row = csv.substr(header.size() + 1);
   EXPECT_NE(row.find(",154321,abc,,3,1.25,,"), std::string::npos) << row;
 }

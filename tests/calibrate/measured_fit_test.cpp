@@ -68,8 +68,12 @@ TEST(MeasuredFit, ComparisonFlagsValuesOutsideTwoStandardDeviations) {
       EXPECT_NEAR(r.simulated, 0.17, 1e-15);
       EXPECT_NEAR(r.relative_error, 0.02 / 0.15, 1e-12);
     }
-    if (r.quantity == "wy") EXPECT_FALSE(r.inside);
-    if (r.quantity == "vy") EXPECT_NEAR(r.simulated, 0.01, 1e-15);  // |V_Y| of both grains
+    if (r.quantity == "wy") {
+      EXPECT_FALSE(r.inside);
+    }
+    if (r.quantity == "vy") {
+      EXPECT_NEAR(r.simulated, 0.01, 1e-15);  // |V_Y| of both grains
+    }
   }
 }
 

@@ -92,14 +92,15 @@ TEST(CalibrateCli, DemDampingRuleEntersTheModelIdentityAndTheTrace) {
     std::istringstream in(slurp(out / "trace.csv"));
     std::string line;
     std::getline(in, line);
-    EXPECT_EQ(line.substr(line.rfind(",steps,key")), ",steps,key,model_variant,pairs_max,damping_scale_k,lever_arm_1,lever_arm_2");
+    EXPECT_EQ(line.substr(line.rfind(",steps,key")), ",steps,key,model_variant,pairs_max,damping_scale_k,lever_arm_1,lever_arm_2,cor_note");
     std::set<std::string> found;
     while (std::getline(in, line)) {
       std::vector<std::string> fields;
       std::istringstream row(line);
       for (std::string f; std::getline(row, f, ',');) fields.push_back(f);
-      EXPECT_EQ(fields.size(), 30u) << line;
-      if (fields.size() == 30u) {
+      if (!line.empty() && line.back() == ',') fields.emplace_back();  // an empty cor_note
+      EXPECT_EQ(fields.size(), 31u) << line;
+      if (fields.size() == 31u) {
         found.insert(fields[24]);
         EXPECT_GE(std::stod(fields[26]), 1.0) << "pairs_max of a collision";
       }
@@ -197,10 +198,10 @@ TEST(CalibrateCli, KilledCampaignResumesToByteIdenticalOutputsRunningOnlyWhatWas
   const std::string model = "synthetic-quadratic:noise=0.01,delay_ms=40";
   const auto reference = run_cordem(small_campaign(c, model, dir / "reference", 2));
   ASSERT_EQ(reference.exit_code, 0) << reference.err;
-  // 60 deg has a fixed point in its range (verification runs), 40 deg has none:
-  // 3 x (1 + 2 + 3 - 1 + 1) + 3 x (1 + 2 + 3 - 1).
+  // 60 deg has a fixed point in its range (verification runs), 40 deg has none (the two diagnosis inputs run):
+  // 3 x (1 + 2 + 3 - 1 + 1) + 3 x (1 + 2 + 3 - 1 + 2).
   const long total = timing(dir / "reference")["simulations_run"].get<long>();
-  ASSERT_EQ(total, 33);
+  ASSERT_EQ(total, 39);
 
   const fs::path out = dir / "killed";
   const pid_t pid = spawn_cordem(small_campaign(c, model, out, 2));

@@ -128,7 +128,7 @@ TEST(KillAndResume, CampaignKilledAtManyPointsEndsByteIdenticalAndNeverLeavesAPa
   ASSERT_EQ(done.exit_code, 0) << done.err;
   const auto reference = final_files(dir / "reference");
   const long total = nlohmann::json::parse(reference.at(kTiming))["simulations_run"].get<long>();
-  ASSERT_EQ(total, 33);
+  ASSERT_EQ(total, 39);  // as CalibrateCli.KilledCampaignResumes...: 60 deg verifies, 40 deg is diagnosed
 
   // Each kill point is a condition on what the running campaign has written so far.
   const fs::path out = dir / "killed";

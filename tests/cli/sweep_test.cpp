@@ -36,6 +36,7 @@ Table read_table(const fs::path& p) {
     std::vector<std::string> fields;
     std::stringstream ss(line);
     for (std::string f; std::getline(ss, f, ',');) fields.push_back(f);
+    if (!line.empty() && line.back() == ',') fields.emplace_back();  // getline drops an empty last field
     if (t.header.empty()) t.header = fields;
     else t.rows.push_back(fields);
   }
@@ -68,6 +69,10 @@ TEST(SweepCli, ExampleTableHasOneRowPerGridPointAndRepeatInGridOrder) {
     // The impulse-form e_E is empty (not available) where the analyser cannot split the impulse.
     for (const char* c : {"energetic_direct_work", "kinematic", "kinetic", "v1x", "w2y", "steps"}) {
       EXPECT_TRUE(std::isfinite(t.number(i, c))) << c << " row " << i;
+    }
+    // ... and then says why in the same row.
+    if (t.rows[i][t.column("energetic")].empty()) {
+      EXPECT_NE(t.rows[i][t.column("cor_note")].find("energetic: "), std::string::npos) << "row " << i;
     }
   }
 }
@@ -170,16 +175,18 @@ TEST(SweepCli, DampingRuleIsASweepParameterWithItsOwnColumns) {
   std::getline(in, header);
   std::getline(in, edem);
   std::getline(in, shared);
-  // The forward model's fields in journal order: the pair fields and lever arms come after steps.
-  EXPECT_EQ(header.substr(header.rfind(",steps")), ",steps,pairs_max,damping_scale_k,lever_arm_1,lever_arm_2");
+  // The forward model's fields in journal order: the pair fields and lever arms come after steps, then the COR note.
+  EXPECT_EQ(header.substr(header.rfind(",steps")), ",steps,pairs_max,damping_scale_k,lever_arm_1,lever_arm_2,cor_note");
   EXPECT_EQ(header.substr(0, header.find(",energetic")), "point,repeat,seed,damping");
-  // k is the third field from the end (the two lever arms follow it).
-  const auto last = [](const std::string& row) {
-    std::vector<std::string> f;
-    std::istringstream cells(row);
-    for (std::string c; std::getline(cells, c, ',');) f.push_back(c);
-    return std::stod(f.at(f.size() - 3));
+  const auto fields = [](const std::string& row) {
+    std::vector<std::string> out;
+    std::stringstream ss(row);
+    for (std::string f; std::getline(ss, f, ',');) out.push_back(f);
+    return out;
   };
+  const auto names = fields(header);
+  const auto k_column = static_cast<std::size_t>(std::find(names.begin(), names.end(), "damping_scale_k") - names.begin());
+  const auto last = [&](const std::string& row) { return std::stod(fields(row).at(k_column)); };
   // One repeat is perturbed (seed 1), so the exact k differs from the unperturbed one; its size does not:
   // the body-mass rule over-damps the eccentric tip contact, the shared contact-point rule does not.
   EXPECT_GT(last(edem), 1.3) << edem;
