@@ -327,11 +327,14 @@ void measured_method(ConditionResult& result, const MethodOptions& options, Stag
     double half_width;  // <= 0: the whole range
     int iterations;
   };
-  const Round rounds[] = {{true, 0, 10}, {false, 0, 10}, {true, 0.08, 8}, {false, 2.0, 8}, {true, 0.03, 6}};
+  const Round all_rounds[] = {{true, 0, 10}, {false, 0, 10}, {true, 0.08, 8}, {false, 2.0, 8}, {true, 0.03, 6}};
+  std::vector<Round> rounds;
+  for (const Round& r : all_rounds)
+    if (r.cor || options.fit_pitch) rounds.push_back(r);
   double best = std::numeric_limits<double>::infinity();
-  for (std::size_t k = 0; k < std::size(rounds); ++k) {
+  for (std::size_t k = 0; k < rounds.size(); ++k) {
     const Round& r = rounds[k];
-    const bool last = k + 1 == std::size(rounds);
+    const bool last = k + 1 == rounds.size();
     if (r.cor) {
       const double lo = r.half_width > 0 ? std::max(0.02, cor - r.half_width) : 0.05;
       const double hi = r.half_width > 0 ? std::min(1.0, cor + r.half_width) : 1.0;
@@ -545,6 +548,7 @@ std::string campaign_manifest(const CampaignInputs& inputs, const CampaignOption
   if (m.method == Method::measured) {
     out += fmt::format("measurements_sha256={}\n", m.measurements_sha256);
     out += fmt::format("initial_pitch_deg={}\n", io::format_double(m.initial_pitch_deg));
+    out += fmt::format("fit_pitch={}\n", m.fit_pitch ? 1 : 0);
   } else if (m.method == Method::paper) {
     out += fmt::format("golden_iterations={}\n", m.golden_iterations);
     out += fmt::format("sweep_points={}\n", m.sweep_points);

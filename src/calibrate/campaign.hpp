@@ -46,6 +46,7 @@ struct MethodOptions {
   std::string measurements_source;
   std::string measurements_sha256;
   double initial_pitch_deg = 17.0;  ///< where the pose search starts (front-view long-axis angle)
+  bool fit_pitch = true;  ///< false: every condition keeps initial_pitch_deg (one shared pose), only the COR is fitted
 };
 
 /// Mean and sample standard deviation of the valid (finite) values, and how many there were: a

@@ -23,6 +23,8 @@ struct CalibrateArgs {
   std::string conditions;
   std::string params;
   std::string measurements;
+  double pitch = 17.0;
+  std::string pitch_fit = "per-condition";
   std::string method = "paper";
   std::string cor = "energetic";
   int repeats = 5;
@@ -85,6 +87,9 @@ Prepared prepare(const CalibrateArgs& a, int jobs) {
     options.method.measurements = parse_measurements(measurements);
     options.method.measurements_source = measurements.path;
     options.method.measurements_sha256 = measurements.sha256;
+    if (!(a.pitch > 0 && a.pitch < 90)) throw InputError("--pitch", 0, "", fmt::format("{} deg is outside (0, 90)", a.pitch));
+    options.method.initial_pitch_deg = a.pitch;
+    options.method.fit_pitch = a.pitch_fit == "per-condition";
     for (const Condition& c : inputs.conditions) (void)measurements_for(options.method.measurements, c, measurements.path);
   }
   options.method.cor = a.cor == "energetic" ? CorDefinition::energetic : CorDefinition::energetic_direct_work;
@@ -159,6 +164,14 @@ const RegisterCommand kRegister([](CLI::App& app) {
                   "Conditions CSV (impact_angle_deg, impact_velocity_m_s, kinematic_cor_mean, kinematic_cor_stdev); "
                   "default: the paper's Table 1, built in");
   cmd->add_option("--params", args->params, "Parameters TOML (materials, interactions); default: the paper's, built in");
+  cmd->add_option("--pitch", args->pitch,
+                  "Measured method: the long-axis pitch at impact (deg) the pose search starts from, or every condition "
+                  "keeps with --pitch-fit shared")
+      ->capture_default_str();
+  cmd->add_option("--pitch-fit", args->pitch_fit,
+                  "Measured method: per-condition (fit the pitch with the COR) or shared (one --pitch for all)")
+      ->check(CLI::IsMember({"per-condition", "shared"}))
+      ->capture_default_str();
   cmd->add_option("--measurements", args->measurements,
                   "Measured post-collision velocities for --method measured (default: the paper's Tables 5-8, built in)");
   cmd->add_option("--method", args->method,

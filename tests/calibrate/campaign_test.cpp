@@ -121,6 +121,36 @@ TEST(Calibration, MeasuredMethodRecoversTheCorPitchAndCameraWindowThatMadeTheMea
   }
 }
 
+// With one shared pitch the measured method fits the COR alone: given the true pitch it finds the true COR, and
+// the pitch it reports is the one it was given.
+TEST(Calibration, MeasuredMethodWithASharedPitchFitsTheCorAlone) {
+  const SyntheticImpact s = synthetic_impact(0.62, 18.0, 6e-3, 60, 0.9);
+  MethodOptions o;
+  o.method = Method::measured;
+  o.repeats = 1;
+  o.fit_pitch = false;
+  o.initial_pitch_deg = 18.0;
+  for (int g = 1; g <= 2; ++g) {
+    GrainMeasurement m;
+    m.impact_angle_deg = 60;
+    m.impact_velocity_m_s = 0.9;
+    m.grain = g;
+    m.vx = {std::abs(s.vx), 0.01};
+    m.vy = {0.01, 0.01};
+    m.vz = {std::abs(s.vz), 0.01};
+    m.wy = {std::abs(s.wy), 2.0};
+    o.measurements.push_back(m);
+  }
+  const Condition c = condition(60, 0.9, 0.4);
+  long n = 0;
+  const ForwardModelInfo model = make_forward_model("synthetic-impact", {});
+  const ConditionResult r = calibrate_condition(c, o, direct(model, c, 1, 1, n), 1);
+  ASSERT_TRUE(r.measured.has_value());
+  EXPECT_EQ(r.measured->pitch_deg, 18.0);
+  EXPECT_NEAR(r.value, 0.62, 0.005);
+  for (const auto& st : r.stages) EXPECT_NE(st.variant.find("pitch=18;"), std::string::npos) << st.variant;
+}
+
 TEST(Calibration, PaperMethodRunsThePlannedSimulationsAndShrinksTheRange) {
   long count = 0;
   const ConditionResult r = calibrate("synthetic-quadratic", Method::paper, k60, 1, 5, &count);
