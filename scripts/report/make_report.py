@@ -546,6 +546,31 @@ def calibration_figures(rep, campaign):
 # ---------------------------------------------------------------- simulation against experiment (Figs. 13-14)
 
 
+def trends_text(rep, rows, campaign):
+    """The paper's trends (energetic COR rising with angle, falling with speed) against what the data say."""
+    cal = read_csv(campaign["calibration"]) if campaign.get("calibration") else []
+    energetic = {(number(r["impact_angle_deg"]), number(r["impact_velocity_m_s"])): number(r.get("energetic_cor"))
+                 for r in cal}
+    rebound = {}
+    for r in rows:
+        if r["quantity"] == "vx":
+            c = (number(r["impact_angle_deg"]), number(r["impact_velocity_m_s"]))
+            rebound.setdefault(c, []).append(number(r["measured_mean"]) / (c[1] * math.cos(math.radians(c[0]))))
+    if not rebound or not energetic:
+        return
+    by_speed = max({c[1] for c in rebound}, key=lambda v: sum(1 for c in rebound if c[1] == v))
+    by_angle = max({c[0] for c in rebound}, key=lambda a: sum(1 for c in rebound if c[0] == a))
+    series = [("angle", sorted(c for c in rebound if c[1] == by_speed), f"at {by_speed:g} m/s", lambda c: f"{c[0]:g} deg"),
+              ("speed", sorted(c for c in rebound if c[0] == by_angle), f"at {by_angle:g} deg", lambda c: f"{c[1]:g} m/s")]
+    for name, cs, where, label in series:
+        e = ", ".join(f"{label(c)}: {fmt(energetic.get(c, math.nan), 3)}" for c in cs)
+        q = ", ".join(f"{label(c)}: {fmt(sum(rebound[c]) / len(rebound[c]), 3)}" for c in cs)
+        rep.text(f"Over {name} ({where}): energetic COR of the calibrated collisions {e}. The measured rebound "
+                 f"|VX| / (V cos theta), mean of both grains: {q}. The paper finds the energetic COR rising with the "
+                 "angle and falling with the speed; these measurements, whose spin follows VX, carry neither trend, "
+                 "and a calibration that reproduces them cannot show one.")
+
+
 def measured_figures(rep, campaign):
     """Figs. 13-14 of the measured calibration: every condition's simulated against measured magnitudes."""
     path = campaign.get("measured_comparison")
@@ -558,6 +583,7 @@ def measured_figures(rep, campaign):
     rep.text(f"Inside the experiment's mean +- 2 sd: {sum(r['inside_2sd'] == '1' for r in judged)} of {len(judged)} "
              f"values; mean relative error on VX, VZ and wY: {fmt(100 * sum(rel) / len(rel) if rel else math.nan, 3)} %.")
     names = {q: (label, unit) for q, label, unit in QUANTITIES}
+    trends_text(rep, rows, campaign)
     for grain in ("1", "2"):
         sel = [r for r in rows if r["grain"] == grain]
 
