@@ -9,7 +9,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 JOBS=${JOBS:-$(nproc)}
-FUZZ_TARGETS=(scene_toml template_csv stl cordem_export liggghts edem tracking_csv conditions_csv parameters_toml)
+FUZZ_TARGETS=(scene_toml template_csv stl cordem_export liggghts edem tracking_csv conditions_csv measurements_csv parameters_toml)
 
 symbolizer() {
   for s in llvm-symbolizer-14 llvm-symbolizer; do

@@ -79,6 +79,27 @@ TEST(Calibration, BothMethodsFindThePapersFixedPointOfANoisyQuadraticModel) {
   }
 }
 
+// The measured method with measurements made by the closed-form impact model at a known COR, pitch and camera
+// window, both grains alike (sd as the paper's, roughly), one repeat per evaluation.
+MethodOptions measured_options(double e, double pitch_deg, double camera_ms, double angle, double speed) {
+  const SyntheticImpact s = synthetic_impact(e, pitch_deg, camera_ms * 1e-3, angle, speed);
+  MethodOptions o;
+  o.method = Method::measured;
+  o.repeats = 1;
+  for (int g = 1; g <= 2; ++g) {
+    GrainMeasurement m;
+    m.impact_angle_deg = angle;
+    m.impact_velocity_m_s = speed;
+    m.grain = g;
+    m.vx = {std::abs(s.vx), 0.01};
+    m.vy = {0.01, 0.01};
+    m.vz = {std::abs(s.vz), 0.01};
+    m.wy = {std::abs(s.wy), 2.0};
+    o.measurements.push_back(m);
+  }
+  return o;
+}
+
 // Measurements made by the closed-form impact model itself at a known COR, pitch and camera window: the measured
 // method must find all three, and its verification must put every value inside (it reproduces them exactly).
 TEST(Calibration, MeasuredMethodRecoversTheCorPitchAndCameraWindowThatMadeTheMeasurements) {
@@ -86,21 +107,7 @@ TEST(Calibration, MeasuredMethodRecoversTheCorPitchAndCameraWindowThatMadeTheMea
     double angle, speed, e, pitch, camera_ms;
   };
   for (const Truth& t : {Truth{60, 0.9, 0.62, 18.0, 6.0}, Truth{40, 0.9, 0.45, 14.0, 9.0}, Truth{60, 1.7, 0.8, 21.0, 4.0}}) {
-    const SyntheticImpact s = synthetic_impact(t.e, t.pitch, t.camera_ms * 1e-3, t.angle, t.speed);
-    MethodOptions o;
-    o.method = Method::measured;
-    o.repeats = 1;
-    for (int g = 1; g <= 2; ++g) {
-      GrainMeasurement m;
-      m.impact_angle_deg = t.angle;
-      m.impact_velocity_m_s = t.speed;
-      m.grain = g;
-      m.vx = {std::abs(s.vx), 0.01};
-      m.vy = {0.01, 0.01};
-      m.vz = {std::abs(s.vz), 0.01};
-      m.wy = {std::abs(s.wy), 2.0};
-      o.measurements.push_back(m);
-    }
+    MethodOptions o = measured_options(t.e, t.pitch, t.camera_ms, t.angle, t.speed);
     const Condition c = condition(t.angle, t.speed, 0.4);
     long n = 0;
     const ForwardModelInfo model = make_forward_model("synthetic-impact", {});
@@ -124,23 +131,9 @@ TEST(Calibration, MeasuredMethodRecoversTheCorPitchAndCameraWindowThatMadeTheMea
 // With one shared pitch the measured method fits the COR alone: given the true pitch it finds the true COR, and
 // the pitch it reports is the one it was given.
 TEST(Calibration, MeasuredMethodWithASharedPitchFitsTheCorAlone) {
-  const SyntheticImpact s = synthetic_impact(0.62, 18.0, 6e-3, 60, 0.9);
-  MethodOptions o;
-  o.method = Method::measured;
-  o.repeats = 1;
+  MethodOptions o = measured_options(0.62, 18.0, 6.0, 60, 0.9);
   o.fit_pitch = false;
   o.initial_pitch_deg = 18.0;
-  for (int g = 1; g <= 2; ++g) {
-    GrainMeasurement m;
-    m.impact_angle_deg = 60;
-    m.impact_velocity_m_s = 0.9;
-    m.grain = g;
-    m.vx = {std::abs(s.vx), 0.01};
-    m.vy = {0.01, 0.01};
-    m.vz = {std::abs(s.vz), 0.01};
-    m.wy = {std::abs(s.wy), 2.0};
-    o.measurements.push_back(m);
-  }
   const Condition c = condition(60, 0.9, 0.4);
   long n = 0;
   const ForwardModelInfo model = make_forward_model("synthetic-impact", {});
