@@ -96,6 +96,16 @@ std::string reasons_text(const InvalidRepeats& inv) {
 
 }  // namespace
 
+// The energetic COR of the calibrated collision over its valid repeats: the measured method's verification, or the
+// other methods' calibrated input (the value that reproduces itself).
+std::pair<MeanSd, int> calibrated_energetic(const ConditionResult& r) {
+  std::vector<double> e;
+  if (const StageResult* v = r.stage("calibrated_input"))
+    for (const auto& ev : v->repeats.evaluations)
+      if (std::isfinite(ev.energetic)) e.push_back(ev.energetic);
+  return {mean_sd(e), static_cast<int>(e.size())};
+}
+
 std::string calibration_csv(const std::vector<ConditionResult>& results, const MethodOptions& options) {
   std::string out = io::csv_line(
       {"impact_angle_deg", "impact_velocity_m_s", "kinematic_cor_mean", "kinematic_cor_stdev", "method", "cor",
@@ -108,17 +118,7 @@ std::string calibration_csv(const std::vector<ConditionResult>& results, const M
     const auto& c = r.condition;
     const bool fit = r.fit.has_value();
     const double nan = std::numeric_limits<double>::quiet_NaN();
-    // The energetic COR of the calibrated collision: the measured method's verification, or the others' calibrated
-    // input (the value that reproduces itself).
-    MeanSd energetic;
-    int valid = 0;
-    if (const StageResult* v = r.stage("calibrated_input")) {
-      std::vector<double> e;
-      for (const auto& ev : v->repeats.evaluations)
-        if (std::isfinite(ev.energetic)) e.push_back(ev.energetic);
-      energetic = mean_sd(e);
-      valid = static_cast<int>(e.size());
-    }
+    const auto [energetic, valid] = calibrated_energetic(r);
     const MeasuredFit* mf = r.measured ? &*r.measured : nullptr;
     out += io::csv_line({num(c.impact_angle_deg), num(c.impact_velocity_m_s), num(c.kinematic_cor_mean),
                          num(c.kinematic_cor_stdev), std::string(to_string(options.method)),
@@ -266,6 +266,10 @@ std::string summary_json(const CampaignInputs& inputs, const CampaignOptions& op
                    {"upper_limit", m.robust.upper_limit},
                    {"noise_fraction", m.robust.noise_fraction},
                    {"identifiability_z", m.robust.identifiability_z}};
+  if (m.method == Method::measured) {
+    j["inputs"]["measurements"] = {{"path", m.measurements_source}, {"sha256", m.measurements_sha256}};
+    opt["measured"] = {{"pitch_deg", m.initial_pitch_deg}, {"pitch_fit", m.fit_pitch ? "per-condition" : "shared"}};
+  }
   j["options"] = opt;
   long total = 0;
   for (const auto& r : results) total += r.simulations();
@@ -279,7 +283,12 @@ std::string summary_json(const CampaignInputs& inputs, const CampaignOptions& op
     c["kinematic_cor_stdev"] = r.condition.kinematic_cor_stdev;
     c["status"] = to_string(r.status);
     c["message"] = r.message;
+    c["method"] = to_string(m.method);
     c["calibrated_cor"] = jnum(r.value);
+    const auto [energetic, energetic_valid] = calibrated_energetic(r);
+    c["energetic_cor"] = jnum(energetic.mean);
+    c["energetic_cor_sd"] = jnum(energetic.sd);
+    c["energetic_cor_valid"] = energetic_valid;
     c["range"] = {jnum(r.range.low), jnum(r.range.high)};
     c["ci"] = {{"level", m.confidence}, {"low", jnum(r.ci.low)}, {"high", jnum(r.ci.high)},
                {"resamples", r.ci.resamples}, {"failed", r.ci.failed}};
