@@ -320,7 +320,16 @@ void measured_method(ConditionResult& result, const MethodOptions& options, Stag
   double pitch = options.initial_pitch_deg, cor = std::clamp(c.kinematic_cor_mean * 1.4, 0.05, 1.0);
   const auto objective = [&](double e, double p) {
     const auto sets = log.run({{fmt::format("measured_{}", ++evaluation), e, pose_variant(p, kReferenceCameraCentreMs)}});
-    return measured_objective(sets.front().evaluations, m);
+    double value = measured_objective(sets.front().evaluations, m);
+    if (options.kinematic_weight > 0.0 && c.kinematic_cor_stdev > 0.0) {
+      std::vector<double> k;
+      for (const auto& ev : sets.front().evaluations)
+        if (std::isfinite(ev.kinematic)) k.push_back(ev.kinematic);
+      const MeanSd ks = mean_sd(k);
+      value += std::isfinite(ks.mean) ? options.kinematic_weight * std::pow((ks.mean - c.kinematic_cor_mean) / c.kinematic_cor_stdev, 2)
+                                      : std::numeric_limits<double>::infinity();
+    }
+    return value;
   };
   struct Round {
     bool cor;
@@ -365,6 +374,10 @@ void measured_method(ConditionResult& result, const MethodOptions& options, Stag
     if (std::isfinite(e.energetic)) energetic.push_back(e.energetic);
   fit.energetic = mean_sd(energetic);
   fit.energetic_valid = static_cast<int>(energetic.size());
+  std::vector<double> kinematic;
+  for (const auto& e : ev)
+    if (std::isfinite(e.kinematic)) kinematic.push_back(e.kinematic);
+  fit.kinematic = mean_sd(kinematic);
   // Profile interval of the COR at the fitted pose: the objective weights single repeats by the experiment's sd, so
   // with R = 5 measured repeats its chi-square for the means is R times larger; 95 % is a rise of 3.84 / R.
   const double rise = 3.84 / std::max(1, options.repeats);
@@ -549,6 +562,7 @@ std::string campaign_manifest(const CampaignInputs& inputs, const CampaignOption
     out += fmt::format("measurements_sha256={}\n", m.measurements_sha256);
     out += fmt::format("initial_pitch_deg={}\n", io::format_double(m.initial_pitch_deg));
     out += fmt::format("fit_pitch={}\n", m.fit_pitch ? 1 : 0);
+    out += fmt::format("kinematic_weight={}\n", io::format_double(m.kinematic_weight));
   } else if (m.method == Method::paper) {
     out += fmt::format("golden_iterations={}\n", m.golden_iterations);
     out += fmt::format("sweep_points={}\n", m.sweep_points);

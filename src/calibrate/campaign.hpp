@@ -46,7 +46,10 @@ struct MethodOptions {
   std::string measurements_source;
   std::string measurements_sha256;
   double initial_pitch_deg = 17.0;  ///< where the pose search starts (front-view long-axis angle)
-  bool fit_pitch = true;  ///< false: every condition keeps initial_pitch_deg (one shared pose), only the COR is fitted
+  bool fit_pitch = true;
+  /// Weight of ((simulated kinematic COR - e_K) / sd_K)^2 in the measured objective; 0 leaves Table 1 out
+  /// (docs/calibration.md says why that is the default).
+  double kinematic_weight = 0.0;  ///< false: every condition keeps initial_pitch_deg (one shared pose), only the COR is fitted
 };
 
 /// Mean and sample standard deviation of the valid (finite) values, and how many there were: a
@@ -92,6 +95,7 @@ struct MeasuredFit {
   double camera_centre_ms = std::numeric_limits<double>::quiet_NaN();  ///< window centre after separation
   double objective = std::numeric_limits<double>::quiet_NaN();         ///< weighted squared error at the optimum
   MeanSd energetic;        ///< energetic COR of the calibrated collision over the verification repeats
+  MeanSd kinematic;        ///< its kinematic COR at the contact point, beside the measured e_K of the conditions
   int energetic_valid = 0;  ///< repeats with an energetic COR
   std::string variant;     ///< the model options of the calibrated collision
   std::vector<MeasuredComparison> comparisons;  ///< the verification against the experiment

@@ -113,7 +113,7 @@ std::string calibration_csv(const std::vector<ConditionResult>& results, const M
        "ci_failed", "fit_k2", "fit_k1", "fit_k0", "fit_k2_se", "fit_k1_se", "fit_k0_se", "fit_r_squared",
        "fixed_points", "fixed_points_in_range", "simulations", "energetic_cor", "energetic_cor_sd",
        "energetic_cor_valid", "pitch_deg", "camera_centre_ms", "fit_objective", "values_inside", "values_compared",
-       "mean_relative_error"});
+       "mean_relative_error", "kinematic_cor_simulated", "kinematic_cor_simulated_sd"});
   for (const auto& r : results) {
     const auto& c = r.condition;
     const bool fit = r.fit.has_value();
@@ -132,7 +132,8 @@ std::string calibration_csv(const std::vector<ConditionResult>& results, const M
                          num(energetic.mean), num(energetic.sd), std::to_string(valid), num(mf ? mf->pitch_deg : nan),
                          num(mf ? mf->camera_centre_ms : nan), num(mf ? mf->objective : nan),
                          mf ? std::to_string(mf->inside()) : "", mf ? std::to_string(mf->comparisons.size()) : "",
-                         num(mf ? mf->mean_relative_error() : nan)});
+                         num(mf ? mf->mean_relative_error() : nan), num(mf ? mf->kinematic.mean : nan),
+                         num(mf ? mf->kinematic.sd : nan)});
   }
   return out;
 }
@@ -268,7 +269,8 @@ std::string summary_json(const CampaignInputs& inputs, const CampaignOptions& op
                    {"identifiability_z", m.robust.identifiability_z}};
   if (m.method == Method::measured) {
     j["inputs"]["measurements"] = {{"path", m.measurements_source}, {"sha256", m.measurements_sha256}};
-    opt["measured"] = {{"pitch_deg", m.initial_pitch_deg}, {"pitch_fit", m.fit_pitch ? "per-condition" : "shared"}};
+    opt["measured"] = {{"pitch_deg", m.initial_pitch_deg}, {"pitch_fit", m.fit_pitch ? "per-condition" : "shared"},
+                       {"kinematic_weight", m.kinematic_weight}};
   }
   j["options"] = opt;
   long total = 0;

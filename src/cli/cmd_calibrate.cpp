@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <map>
 #include <memory>
 #include <optional>
@@ -25,6 +26,7 @@ struct CalibrateArgs {
   std::string measurements;
   double pitch = 17.0;
   std::string pitch_fit = "per-condition";
+  double kinematic_weight = 0.0;
   std::string method = "paper";
   std::string cor = "energetic";
   int repeats = 5;
@@ -90,6 +92,9 @@ Prepared prepare(const CalibrateArgs& a, int jobs) {
     if (!(a.pitch > 0 && a.pitch < 90)) throw InputError("--pitch", 0, "", fmt::format("{} deg is outside (0, 90)", a.pitch));
     options.method.initial_pitch_deg = a.pitch;
     options.method.fit_pitch = a.pitch_fit == "per-condition";
+    if (!(a.kinematic_weight >= 0 && std::isfinite(a.kinematic_weight)))
+      throw InputError("--kinematic-weight", 0, "", fmt::format("{} is not a weight >= 0", a.kinematic_weight));
+    options.method.kinematic_weight = a.kinematic_weight;
     for (const Condition& c : inputs.conditions) (void)measurements_for(options.method.measurements, c, measurements.path);
   }
   options.method.cor = a.cor == "energetic" ? CorDefinition::energetic : CorDefinition::energetic_direct_work;
@@ -171,6 +176,9 @@ const RegisterCommand kRegister([](CLI::App& app) {
   cmd->add_option("--pitch-fit", args->pitch_fit,
                   "Measured method: per-condition (fit the pitch with the COR) or shared (one --pitch for all)")
       ->check(CLI::IsMember({"per-condition", "shared"}))
+      ->capture_default_str();
+  cmd->add_option("--kinematic-weight", args->kinematic_weight,
+                  "Measured method: weight of the conditions' kinematic COR (Table 1) in the fit; 0 leaves it out")
       ->capture_default_str();
   cmd->add_option("--measurements", args->measurements,
                   "Measured post-collision velocities for --method measured (default: the paper's Tables 5-8, built in)");
