@@ -144,6 +144,22 @@ TEST(Calibration, MeasuredMethodWithASharedPitchFitsTheCorAlone) {
   for (const auto& st : r.stages) EXPECT_NE(st.variant.find("pitch=18;"), std::string::npos) << st.variant;
 }
 
+// The impact model's kinematic COR is its input: weighting a measured e_K of 0.5 +- 0.01 far above the velocities
+// pulls the fitted COR from the velocities' 0.62 to e_K, and a zero weight leaves it at 0.62.
+TEST(Calibration, MeasuredMethodWeighsTheKinematicCorOnlyWhenAsked) {
+  Condition c = condition(60, 0.9, 0.5);
+  c.kinematic_cor_stdev = 0.01;
+  const ForwardModelInfo model = make_forward_model("synthetic-impact", {});
+  for (const double weight : {0.0, 1e4}) {
+    MethodOptions o = measured_options(0.62, 18.0, 6.0, 60, 0.9);
+    o.kinematic_weight = weight;
+    long n = 0;
+    const ConditionResult r = calibrate_condition(c, o, direct(model, c, 1, 1, n), 1);
+    EXPECT_NEAR(r.value, weight > 0 ? 0.5 : 0.62, 0.01) << weight;
+    EXPECT_NEAR(r.measured->kinematic.mean, r.value, 1e-12);
+  }
+}
+
 TEST(Calibration, PaperMethodRunsThePlannedSimulationsAndShrinksTheRange) {
   long count = 0;
   const ConditionResult r = calibrate("synthetic-quadratic", Method::paper, k60, 1, 5, &count);
