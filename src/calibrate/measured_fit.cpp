@@ -3,6 +3,7 @@
 #include "calibrate/measured_fit.hpp"
 
 #include "core/error.hpp"
+#include "core/types.hpp"
 
 #include <fmt/format.h>
 
@@ -14,7 +15,6 @@ namespace cordem::calibrate {
 
 namespace {
 
-constexpr double kGravity = 9.81;
 
 bool valid(const Evaluation& e) {
   return std::isfinite(e.v1[0]) && std::isfinite(e.v2[0]) && std::isfinite(e.w1[1]) && std::isfinite(e.w2[1]);

@@ -5,6 +5,7 @@
 
 #include "calibrate/random.hpp"
 #include "core/error.hpp"
+#include "core/types.hpp"
 
 #include <fmt/format.h>
 
@@ -65,7 +66,7 @@ SyntheticImpact synthetic_impact(double e, double pitch_deg, double camera_centr
   // mass: the pair's effective mass along X is 1 / (2 (1/M + h^2/I)), so P = (1 + e) V0 / (1/M + h^2/I) for the
   // approach speed V0 = V cos(angle) of each grain; dV_X = P / M, w_Y = P h / I. V_Z is the impact's plus the free
   // fall until the camera window's centre (the collision adds none: the impulse is horizontal).
-  constexpr double kMass = 3.09e-4, kInertia = 3.14e-9, kHalfLength = 6e-3, kGravity = 9.81, kDeg = 3.14159265358979323846 / 180;
+  constexpr double kMass = 3.09e-4, kInertia = 3.14e-9, kHalfLength = 6e-3, kDeg = kPi / 180;
   const double h = kHalfLength * std::sin(pitch_deg * kDeg);
   const double v0 = speed * std::cos(angle_deg * kDeg);
   const double impulse = (1.0 + e) * v0 / (1.0 / kMass + h * h / kInertia);
@@ -110,7 +111,7 @@ ForwardModelInfo make_impact_model(const std::string& options) {
     const SyntheticImpact s = synthetic_impact(input, p, camera, c.impact_angle_deg, c.impact_velocity_m_s);
     Evaluation ev;
     ev.energetic = ev.energetic_direct_work = ev.kinematic = ev.kinetic = input;  // frictionless point impulse
-    ev.kinematic_centroid = -s.vx / (c.impact_velocity_m_s * std::cos(c.impact_angle_deg * 3.14159265358979323846 / 180));
+    ev.kinematic_centroid = -s.vx / (c.impact_velocity_m_s * std::cos(c.impact_angle_deg * kPi / 180));
     ev.v1 = {s.vx, 0.0, s.vz};
     ev.v2 = {-s.vx, 0.0, s.vz};
     ev.w1 = {0.0, s.wy, 0.0};

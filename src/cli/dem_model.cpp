@@ -42,13 +42,14 @@ class DemModel {
     scene::CollisionTestConfig config = base_;
     config.impact_angle_deg = c.impact_angle_deg;
     config.impact_velocity = c.impact_velocity_m_s;
+    // The request's own pose first: the rig search and the approach depend on it.
+    apply_options(config, c.model_variant, "model variant");
     if (config.mode == scene::CollisionMode::rig) {
       config.rig = rig_for(config);
       config.rig_solved = true;
     }
     config.perturb = true;
     config.seed = seed;
-    apply_options(config, c.model_variant, "model variant");
     scene::CollisionTestResult r;
     if (reuse_approach_) {
       const scene::Approach& approach = approach_for(config, repeat);
@@ -94,7 +95,9 @@ class DemModel {
   }
 
   scene::RigGeometry rig_for(const scene::CollisionTestConfig& config) {
-    const auto key = std::make_pair(config.impact_angle_deg, config.impact_velocity);
+    // The rig search runs grain 1 at its pose, so the pose options key it as they key the approaches.
+    const auto key = std::make_tuple(config.impact_angle_deg, config.impact_velocity,
+                                     scene::collision_options_identity(config));
     return once(rigs_, key, [config] { return scene::solve_rig(config); });
   }
 
@@ -107,7 +110,7 @@ class DemModel {
   scene::CollisionTestConfig base_;
   bool reuse_approach_ = true;
   std::mutex mutex_;
-  std::map<std::pair<double, double>, std::shared_future<scene::RigGeometry>> rigs_;
+  std::map<std::tuple<double, double, std::string>, std::shared_future<scene::RigGeometry>> rigs_;
   std::map<std::tuple<double, double, int, std::uint64_t, std::string>, std::shared_future<scene::Approach>> approaches_;
 };
 

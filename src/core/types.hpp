@@ -17,6 +17,8 @@ using Mat3 = Eigen::Matrix3d;
 using Quat = Eigen::Quaterniond;
 
 inline constexpr double kPi = std::numbers::pi;
+/// Standard gravity as the paper uses it (its grain weight 0.00303129 N is 3.09e-4 kg at g = 9.81), m/s^2.
+inline constexpr double kGravity = 9.81;
 
 /// Cross-product matrix: skew(r) * a == r.cross(a).
 inline Mat3 skew(const Vec3& r) {

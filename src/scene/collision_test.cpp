@@ -23,7 +23,6 @@ namespace cordem::scene {
 
 namespace {
 
-constexpr double kGravity = 9.81;
 constexpr double kDeg = kPi / 180.0;
 constexpr body::MaterialId kGrainMaterial = 0;
 constexpr body::MaterialId kPlateMaterial = 1;
