@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: cordem developers
-// Progress display; the ETA counts only recomputed simulations (journal hits cost nothing).
+// Progress display; the ETA counts only recomputed work (journal hits cost nothing).
 #include "calibrate/progress.hpp"
 
 #include <fmt/format.h>
@@ -19,14 +19,15 @@ std::string format_duration(double seconds) {
   return fmt::format("{} s", s);
 }
 
-Progress::Progress(ProgressMode mode, std::FILE* out) : mode_(mode), out_(out) {
+Progress::Progress(ProgressMode mode, std::FILE* out, std::string label, std::string unit, double silent_seconds)
+    : silent_seconds_(silent_seconds), mode_(mode), out_(out), label_(std::move(label)), unit_(std::move(unit)) {
   if (mode_ == ProgressMode::automatic) mode_ = ::isatty(::fileno(out_)) ? ProgressMode::bar : ProgressMode::lines;
   start_ = last_draw_ = std::chrono::steady_clock::now();
 }
 
-void Progress::plan(long simulations, bool estimate) {
+void Progress::plan(long amount, bool estimate) {
   const std::lock_guard lock(mutex_);
-  planned_ += simulations;
+  planned_ += amount;
   estimate_ = estimate_ || estimate;
 }
 
@@ -37,8 +38,16 @@ void Progress::finished(bool from_journal) {
   draw(false);
 }
 
+void Progress::reached(long done) {
+  const std::lock_guard lock(mutex_);
+  done_ = std::max(done_, done);
+  draw(false);
+}
+
 void Progress::done() {
   const std::lock_guard lock(mutex_);
+  // Silent runs stay silent; a line log that already says 100 % needs no second line.
+  if (!shown_ || (mode_ == ProgressMode::lines && shown_fraction_ >= 1.0 && done_ >= planned_)) return;
   planned_ = done_;
   estimate_ = false;
   draw(true);
@@ -50,30 +59,38 @@ void Progress::draw(bool force) {
   if (mode_ == ProgressMode::none) return;
   const auto now = std::chrono::steady_clock::now();
   const double elapsed = std::chrono::duration<double>(now - start_).count();
+  if (!force && elapsed < silent_seconds_) return;
   const long planned = std::max(planned_, done_);
+  // A corrected plan must not move the display backwards: the shown fraction only grows, and an
+  // estimated plan stays below 1 until the run says it is done.
+  const double fraction = planned > 0 ? static_cast<double>(done_) / static_cast<double>(planned) : 0.0;
+  shown_fraction_ = force ? 1.0 : std::max(shown_fraction_, std::min(fraction, estimate_ ? 0.99 : 1.0));
   const long computed = done_ - from_journal_;
-  const long remaining = planned - done_;
-  const double eta = computed > 0 ? elapsed / static_cast<double>(computed) * static_cast<double>(remaining) : NAN;
+  const double computed_fraction = shown_fraction_ * (1.0 - static_cast<double>(from_journal_) / std::max(1.0, static_cast<double>(done_)));
+  const double eta = computed > 0 && computed_fraction > 0 ? elapsed * (1.0 - shown_fraction_) / computed_fraction : NAN;
   const std::string journal = from_journal_ > 0 ? fmt::format(", {} from the journal", from_journal_) : "";
-  const char* approx = estimate_ ? "~" : "";
+  const std::string eta_text = force ? "0 s" : (estimate_ ? "~" : "") + format_duration(eta);
+  const int percent = static_cast<int>(std::floor(100.0 * shown_fraction_));
   if (mode_ == ProgressMode::bar) {
-    if (!force && now - last_draw_ < std::chrono::milliseconds(200)) return;
+    if (!force && shown_ && now - last_draw_ < std::chrono::milliseconds(200)) return;
     last_draw_ = now;
+    shown_ = true;
     constexpr int kWidth = 30;
-    const int filled = planned > 0 ? static_cast<int>(kWidth * done_ / planned) : 0;
-    fmt::print(out_, "\r[{}{}] {}/{}{} simulations{}, ETA {}   ", std::string(static_cast<std::size_t>(filled), '#'),
-               std::string(static_cast<std::size_t>(kWidth - filled), '.'), done_, approx, planned, journal,
-               remaining > 0 ? format_duration(eta) : "0 s");
+    const int filled = static_cast<int>(std::lround(kWidth * shown_fraction_));
+    fmt::print(out_, "\r{}: [{}{}] {:3d} % ({} {}{}), elapsed {}, ETA {}   ", label_,
+               std::string(static_cast<std::size_t>(filled), '#'), std::string(static_cast<std::size_t>(kWidth - filled), '.'),
+               percent, done_, unit_, journal, format_duration(elapsed), eta_text);
     std::fflush(out_);
     return;
   }
   // Plain lines: one per tenth of the plan or every 10 s, so a log stays short.
-  const long decile = planned > 0 ? 10 * done_ / planned : 0;
-  if (!force && decile == last_line_decile_ && now - last_draw_ < std::chrono::seconds(10)) return;
+  const long decile = static_cast<long>(10 * shown_fraction_);
+  if (!force && shown_ && decile == last_line_decile_ && now - last_draw_ < std::chrono::seconds(10)) return;
   last_line_decile_ = decile;
   last_draw_ = now;
-  fmt::print(out_, "calibrate: {}/{}{} simulations{}, elapsed {}, ETA {}\n", done_, approx, planned, journal,
-             format_duration(elapsed), remaining > 0 ? format_duration(eta) : "0 s");
+  shown_ = true;
+  fmt::print(out_, "{}: {:3d} % ({} {}{}), elapsed {}, ETA {}\n", label_, percent, done_, unit_, journal,
+             format_duration(elapsed), eta_text);
   std::fflush(out_);
 }
 

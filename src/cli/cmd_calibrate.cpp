@@ -40,6 +40,7 @@ struct CalibrateArgs {
   double tolerance = 1e-3;
   int max_evaluations = 16;
   std::string progress = "auto";
+  bool quiet = false;
   std::string model = calibrate::kDemModelName;
   bool list_models = false;
   bool jobs_given = false;
@@ -110,7 +111,7 @@ Prepared prepare(const CalibrateArgs& a, int jobs) {
   options.out_dir = a.out;
   static const std::map<std::string, ProgressMode> kProgress{
       {"auto", ProgressMode::automatic}, {"bar", ProgressMode::bar}, {"lines", ProgressMode::lines}, {"none", ProgressMode::none}};
-  options.progress = kProgress.at(a.progress);
+  options.progress = a.quiet ? ProgressMode::none : kProgress.at(a.progress);
 
   p.context.parameters_path = inputs.parameters_file.path;
   p.context.parameters_text = inputs.parameters_file.content;
@@ -141,6 +142,7 @@ void run(const CalibrateArgs& a) {
   session.broadcast(pack_strings({"ok", a.model, p.context.parameters_path, p.context.parameters_text, p.model.identity}));
 
   const CampaignRun result = run_campaign(p.inputs, p.options, p.model, &session);
+  if (a.quiet) return;
   for (const auto& r : result.results) {
     const auto& c = r.condition;
     std::string value = std::isfinite(r.value) ? fmt::format("e = {:.4f}", r.value) : std::string("no value");
@@ -224,6 +226,7 @@ const RegisterCommand kRegister([](CLI::App& app) {
   cmd->add_option("--progress", args->progress, "Progress on stderr: auto (bar on a terminal), bar, lines, none")
       ->check(CLI::IsMember({"auto", "bar", "lines", "none"}))
       ->capture_default_str();
+  cmd->add_flag("--quiet", args->quiet, "No progress and no summary: only errors are printed");
   // For tests and development only (docs/calibration.md): a synthetic model calibrates nothing.
   cmd->add_option("--model", args->model, "Forward model: dem, or synthetic-* for testing")->group("");
   cmd->add_flag("--list-models", args->list_models, "Print the registered forward models and exit")->group("");

@@ -4,6 +4,7 @@
 #include "analysis/collision_json.hpp"
 #include "calibrate/campaign.hpp"
 #include "calibrate/inputs.hpp"
+#include "calibrate/progress.hpp"
 #include "cli/command_registry.hpp"
 #include "contact/options.hpp"
 #include "core/atomic_file.hpp"
@@ -15,10 +16,13 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <atomic>
 #include <chrono>
+#include <exception>
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <thread>
 
 namespace cordem::cli {
 namespace {
@@ -29,6 +33,8 @@ struct CollideOptions {
   std::optional<double> cor;
   std::string mode = "direct";
   int repeats = 1;
+  int jobs = 1;
+  bool quiet = false;
   std::uint64_t seed = 1;
   std::string out;
   bool json = false;
@@ -83,6 +89,7 @@ void run_collide(const CollideOptions& o) {
   if (!(o.angle_deg > 0 && o.angle_deg < 90)) throw InputError("--angle", 0, "", fmt::format("{} is outside (0, 90) degrees", o.angle_deg));
   if (!(o.velocity > 0)) throw InputError("--velocity", 0, "", fmt::format("{} m/s is not a positive speed", o.velocity));
   if (o.repeats < 1) throw InputError("--repeats", 0, "", "must be at least 1");
+  if (o.jobs < 1) throw InputError("--jobs", 0, "", "must be at least 1");
   const double cor = o.cor ? *o.cor : table_cor(o.angle_deg, o.velocity);
   if (!(cor > 0 && cor <= 1)) throw InputError("--cor", 0, "", fmt::format("{} is outside (0, 1]", cor));
   if (o.mode != "rig" && o.mode != "direct") throw InputError("--mode", 0, "", "must be rig or direct");
@@ -118,15 +125,37 @@ void run_collide(const CollideOptions& o) {
   }
   config.perturb = o.repeats > 1;
 
-  std::vector<scene::CollisionTestResult> runs;
-  for (int r = 0; r < o.repeats; ++r) {
-    // The campaign's repeat seeds (calibrate::repeat_seed), so a calibrated input reruns the campaign's repeats.
-    calibrate::Condition condition;
-    condition.impact_angle_deg = o.angle_deg;
-    condition.impact_velocity_m_s = o.velocity;
-    config.seed = calibrate::repeat_seed(o.seed, condition, r);
-    runs.push_back(scene::run_collision_test(config));
+  calibrate::Progress progress(o.quiet || o.json ? calibrate::ProgressMode::none : calibrate::ProgressMode::automatic,
+                               stderr, "collide", "runs");
+  progress.plan(o.repeats, false);
+  // Each repeat has its own seed and its own slot, so the results do not depend on --jobs.
+  std::vector<scene::CollisionTestResult> runs(static_cast<std::size_t>(o.repeats));
+  std::vector<std::exception_ptr> errors(runs.size());
+  std::atomic<int> next{0};
+  const auto work = [&] {
+    for (int r; (r = next++) < o.repeats;) {
+      try {
+        // The campaign's repeat seeds (calibrate::repeat_seed), so a calibrated input reruns the campaign's repeats.
+        calibrate::Condition condition;
+        condition.impact_angle_deg = o.angle_deg;
+        condition.impact_velocity_m_s = o.velocity;
+        scene::CollisionTestConfig repeat = config;
+        repeat.seed = calibrate::repeat_seed(o.seed, condition, r);
+        runs[static_cast<std::size_t>(r)] = scene::run_collision_test(repeat);
+      } catch (...) {
+        errors[static_cast<std::size_t>(r)] = std::current_exception();
+      }
+      progress.finished(false);
+    }
+  };
+  {
+    std::vector<std::jthread> workers;
+    for (int t = 1; t < std::min(o.jobs, o.repeats); ++t) workers.emplace_back(work);
+    work();
   }
+  progress.done();
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   const bool plain = o.repeats == 1;
@@ -247,6 +276,8 @@ const RegisterCommand reg{[](CLI::App& app) {
   cmd->add_option("--mode", o->mode, "rig (slide down the plates) or direct (start just before contact)");
   cmd->add_option("--repeats", o->repeats, "Runs with seeded perturbations of the start poses");
   cmd->add_option("--seed", o->seed, "Seed of the first repeat");
+  cmd->add_option("--jobs", o->jobs, "Repeats run in parallel (results do not depend on it)");
+  cmd->add_flag("--quiet", o->quiet, "No progress on stderr");
   cmd->add_option("--out", o->out, "Folder for collide.json and the first run's collision export (bodies.csv, contacts.csv)");
   cmd->add_flag("--json", o->json, "Print JSON");
   cmd->add_flag("--no-fast-forward", o->no_fast_forward, "Detect contacts at every step of free flight too (same results, more steps)");

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: cordem developers
 // `cordem simulate SCENE.toml --out DIR [--set key=value ...]`: runs a scene and writes its outputs.
+#include "calibrate/progress.hpp"
 #include "cli/command_registry.hpp"
 #include "core/error.hpp"
 #include "scene/recorder.hpp"
@@ -31,12 +32,19 @@ void run_simulate(const SimulateOptions& o) {
   integrate::World& world = *s.world;
   if (!s.initial_checkpoint) recorder.after_step(world);
   const double dt = world.config().time_step;
-  while (world.time() < s.duration - 0.5 * dt) {
+  calibrate::Progress progress(o.quiet ? calibrate::ProgressMode::none : calibrate::ProgressMode::automatic, stderr,
+                               "simulate", "steps");
+  const auto first_step = static_cast<long>(world.steps());
+  progress.plan(static_cast<long>(std::llround((s.duration - world.time()) / dt)), false);
+  for (std::uint64_t iteration = 1; world.time() < s.duration - 0.5 * dt; ++iteration) {
     // Up to the next output event: a fast-forward never skips a sample, frame or checkpoint.
     const double until = std::min(recorder.next_event_time(), s.duration);
     world.advance(static_cast<std::uint64_t>(std::max(1.0, std::ceil((until - world.time()) / dt - 1e-9))));
     recorder.after_step(world);
+    // A step of a small scene costs less than the clock read of the display: look at it now and then.
+    if (iteration % 256 == 0) progress.reached(static_cast<long>(world.steps()) - first_step);
   }
+  progress.done();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   recorder.finish(world, wall);
   if (!o.quiet)
@@ -51,7 +59,7 @@ const RegisterCommand reg{[](CLI::App& app) {
   cmd->add_option("scene", opts->scene, "Scene file (TOML, see docs/scene-format.md)")->required();
   cmd->add_option("--out", opts->out, "Output folder")->required();
   cmd->add_option("--set", opts->overrides, "Override a scene value: dotted.key=value (TOML syntax), repeatable");
-  cmd->add_flag("--quiet", opts->quiet, "Print nothing on success");
+  cmd->add_flag("--quiet", opts->quiet, "Print nothing on success (no progress either)");
   cmd->callback([opts] { run_simulate(*opts); });
 }};
 

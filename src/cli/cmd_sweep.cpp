@@ -444,6 +444,7 @@ struct SweepArgs {
   int jobs = 1;
   bool jobs_given = false;
   std::string progress = "auto";
+  bool quiet = false;
 };
 
 std::string manifest(const SweepSpec& s) {
@@ -506,7 +507,7 @@ void run_sweep(const SweepArgs& a) {
   if (!message.empty()) fmt::print(stderr, "sweep: {}\n", message);
   static const std::map<std::string, ProgressMode> kProgress{
       {"auto", ProgressMode::automatic}, {"bar", ProgressMode::bar}, {"lines", ProgressMode::lines}, {"none", ProgressMode::none}};
-  Progress progress(kProgress.at(a.progress), stderr);
+  Progress progress(a.quiet ? ProgressMode::none : kProgress.at(a.progress), stderr, "sweep", "simulations");
   progress.plan(static_cast<long>(spec->points.size()) * spec->repeats, false);
 
   const SweepSpec& s = *spec;
@@ -557,6 +558,7 @@ void run_sweep(const SweepArgs& a) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::string per_rank;
   for (const auto& w : ranks) per_rank += fmt::format("{}{}", w.rank ? ", " : "", w.simulations_run);
+  if (a.quiet) return;
   fmt::print("{} rows ({} points x {} repeats) in {:.3g} s; run by rank: {}; table {}\n", tasks.size(), s.points.size(),
              s.repeats, wall, per_rank, (out / "sweep.csv").string());
 }
@@ -573,6 +575,7 @@ const RegisterCommand reg{[](CLI::App& app) {
   cmd->add_option("--progress", a->progress, "Progress on stderr: auto (bar on a terminal), bar, lines, none")
       ->check(CLI::IsMember({"auto", "bar", "lines", "none"}))
       ->capture_default_str();
+  cmd->add_flag("--quiet", a->quiet, "No progress and no summary: only errors are printed");
   cmd->callback([a, jobs] {
     a->jobs_given = jobs->count() > 0;
     run_sweep(*a);

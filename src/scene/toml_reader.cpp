@@ -3,6 +3,7 @@
 #include "scene/toml_reader.hpp"
 
 #include "core/error.hpp"
+#include "core/suggest.hpp"
 
 #include <fmt/format.h>
 
@@ -15,15 +16,32 @@ TomlReader::TomlReader(const toml::table& table, std::string prefix, std::string
 
 long TomlReader::line_of(const toml::node& node) const { return static_cast<long>(node.source().begin.line); }
 
+namespace {
+// apply_override parses its values under this source name, so a bad value set on the command line is
+// blamed on the flag and not on a line of the file.
+constexpr std::string_view kOverrideSource = "--set";
+
+bool from_override(const toml::node& node) {
+  return node.source().path && *node.source().path == kOverrideSource;
+}
+}  // namespace
+
 void TomlReader::fail(const std::string& key, const std::string& message) const {
+  if (const toml::node* n = table_.get(key)) fail_at(*n, key, message);
+  // A required key is missing: a misspelling of it is the likelier mistake, and naming the misspelt key
+  // is what lets the user fix it.
+  for (const auto& [k, v] : table_) {
+    const std::string present(k.str());
+    if (!used_.count(present) && nearest_name(present, {key}))
+      fail_at(v, present, fmt::format("unknown key (did you mean '{}'?)", key));
+  }
   throw InputError(file_, static_cast<long>(table_.source().begin.line), full_key(key), message);
 }
 
 void TomlReader::fail_at(const toml::node& node, const std::string& key, const std::string& message) const {
-  // Nodes set by --set overrides have no source line.
-  const bool from_override = node.source().path && node.source().path->empty();
-  throw InputError(from_override ? std::string("--set") : file_, from_override ? 0 : line_of(node), full_key(key),
-                   message);
+  const bool set_on_command_line = from_override(node);
+  throw InputError(set_on_command_line ? std::string(kOverrideSource) : file_, set_on_command_line ? 0 : line_of(node),
+                   full_key(key), message);
 }
 
 bool TomlReader::has(const std::string& key) const { return table_.contains(key); }
@@ -116,9 +134,11 @@ const toml::array* TomlReader::array(const std::string& key) const {
 }
 
 void TomlReader::reject_unknown_keys() const {
+  // Every key the loader asked for is a valid one, present or not: those are the suggestions.
+  const std::vector<std::string> known(used_.begin(), used_.end());
   for (const auto& [k, v] : table_) {
     const std::string key(k.str());
-    if (!used_.count(key)) fail_at(v, key, "unknown key");
+    if (!used_.count(key)) fail_at(v, key, "unknown key" + did_you_mean(key, known));
   }
 }
 
@@ -130,11 +150,11 @@ void apply_override(toml::table& doc, const std::string& assignment) {
   const std::string value_text = assignment.substr(eq + 1);
   toml::table parsed;
   try {
-    parsed = toml::parse("v = " + value_text, std::string_view(""));
+    parsed = toml::parse("v = " + value_text, kOverrideSource);
   } catch (const toml::parse_error&) {
     // Bare words are strings: --set contact.rolling=none.
     try {
-      parsed = toml::parse("v = \"" + value_text + "\"", std::string_view(""));
+      parsed = toml::parse("v = \"" + value_text + "\"", kOverrideSource);
     } catch (const toml::parse_error& e) {
       throw InputError("--set", 0, path, fmt::format("cannot parse value '{}': {}", value_text, e.description()));
     }

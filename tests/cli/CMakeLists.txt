@@ -46,3 +46,13 @@ else()
     LABELS cli)
   add_dependencies(cordem_cli_no_mpi_tests cordem)
 endif()
+cordem_test_binary(cordem_cli_error_tests
+  SOURCES errors_test.cpp
+  DEPS cordem_core
+  LABELS cli)
+add_dependencies(cordem_cli_error_tests cordem)
+cordem_test_binary(cordem_cli_collide_tests
+  SOURCES collide_test.cpp
+  DEPS cordem_core nlohmann_json::nlohmann_json
+  LABELS cli)
+add_dependencies(cordem_cli_collide_tests cordem)
