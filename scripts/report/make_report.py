@@ -23,21 +23,29 @@ except ImportError as error:  # the message names the Debian package, the usual 
     sys.exit(3)
 
 # Every figure is 800 x 500 px (8 x 5 in at 100 dpi): a fixed size, no tight bounding box, so the PNG
-# dimensions are part of the format (the tests check them).
-WIDTH_IN, HEIGHT_IN, DPI = 8.0, 5.0, 100
+# dimensions are part of the format (the tests check them). Each is also written at 300 dpi for print
+# (figures/print/), where no text is smaller than MIN_FONT_PT: a referee reads the figure at print size.
+WIDTH_IN, HEIGHT_IN, DPI, PRINT_DPI = 8.0, 5.0, 100, 300
+MIN_FONT_PT = 8
 plt.rcParams.update(
     {
         "font.size": 10,
+        "axes.titlesize": 10,
+        "axes.labelsize": 10,
+        "xtick.labelsize": 9,
+        "ytick.labelsize": 9,
+        "legend.fontsize": 9,
+        "figure.titlesize": 11,
         "axes.grid": True,
         "grid.alpha": 0.3,
         "axes.spines.top": False,
         "axes.spines.right": False,
-        "legend.fontsize": 9,
+        "axes.formatter.useoffset": False,  # an offset such as "+9e-1" above an axis reads as a misprint
         "svg.hashsalt": "cordem",  # stable element ids: the same data gives the same SVG
     }
 )
 GRAIN_COLOURS = ("tab:blue", "tab:orange")
-QUANTITIES = (("vx", "VX", "m/s"), ("vy", "VY", "m/s"), ("vz", "VZ", "m/s"), ("wy", "wY", "rad/s"))
+QUANTITIES = (("vx", "VX", "m/s"), ("vy", "VY", "m/s"), ("vz", "VZ", "m/s"), ("wy", "ωY", "rad/s"))
 
 
 def number(text):
@@ -60,6 +68,11 @@ def finite(values):
 
 def condition_label(angle, speed):
     return f"{angle:g} deg, {speed:g} m/s"
+
+
+def short_condition(angle, speed):
+    """A tick label for a condition: '60/0.9' under an axis titled angle (°) / velocity (m/s)."""
+    return f"{angle:g}/{speed:g}"
 
 
 def condition_slug(angle, speed):
@@ -88,20 +101,26 @@ class Report:
         self._add("table", {"header": header, "rows": rows})
 
     def figure(self, name, title, caption, draw):
-        """draw(fig) fills a new figure; the PNG and SVG are written under figures/."""
-        fig = plt.figure(figsize=(WIDTH_IN, HEIGHT_IN), dpi=DPI)
+        """draw(fig) fills a new figure; the PNG (screen and print) and SVG are written under figures/.
+        draw may return a note, appended to the caption (what the figure cannot show, e.g. round-off)."""
+        # Constrained layout fits the tick labels, legends and titles inside the fixed canvas.
+        fig = plt.figure(figsize=(WIDTH_IN, HEIGHT_IN), dpi=DPI, layout="constrained")
         try:
-            draw(fig)
-            fig.suptitle(title, fontsize=11)
-            fig.subplots_adjust(left=0.1, right=0.9, bottom=0.12, top=0.86, wspace=0.35, hspace=0.45)
-            png = self.figdir / f"{name}.png"
-            svg = self.figdir / f"{name}.svg"
-            fig.savefig(png, dpi=DPI, metadata={"Software": None})
-            fig.savefig(svg, metadata={"Date": None})
+            note = draw(fig)
+            fig.suptitle(title)
+            small = small_text(fig)
+            if small:
+                raise RuntimeError(f"figure {name}: text below {MIN_FONT_PT} pt: {small}")
+            (self.figdir / "print").mkdir(exist_ok=True)
+            fig.savefig(self.figdir / f"{name}.png", dpi=DPI, metadata={"Software": None})
+            fig.savefig(self.figdir / "print" / f"{name}.png", dpi=PRINT_DPI, metadata={"Software": None})
+            fig.savefig(self.figdir / f"{name}.svg", metadata={"Date": None})
         finally:
             plt.close(fig)
+        if note:
+            caption = f"{caption} {note}"
         self._add("figure", {"name": name, "title": title, "caption": caption, "png": f"figures/{name}.png",
-                             "svg": f"figures/{name}.svg"})
+                             "print": f"figures/print/{name}.png", "svg": f"figures/{name}.svg"})
 
     def absent(self, title, reason):
         self._add("absent", {"title": title, "reason": reason})
@@ -125,7 +144,9 @@ class Report:
                     out += ["| " + " | ".join(r) + " |" for r in p["rows"]]
                     out.append("")
                 elif kind == "figure":
-                    out += [f"![{p['title']}]({p['png']})", "", f"*{p['title']}.* {p['caption']} (vector: [{p['svg']}]({p['svg']}))", ""]
+                    out += [f"![{p['title']}]({p['png']})", "",
+                            f"*{p['title']}.* {p['caption']} (vector: [{p['svg']}]({p['svg']}); "
+                            f"print, {PRINT_DPI} dpi: [{p['print']}]({p['print']}))", ""]
                 else:
                     out += [f"- **Absent: {p['title']}.** {p['reason']}", ""]
         absent = self.absents()
@@ -134,19 +155,35 @@ class Report:
         return "\n".join(out) + "\n"
 
     def html(self, heading, preface):
-        e = html.escape
+        """The same content as markdown(); inline `code` becomes <code>, Markdown list lines a list."""
+        e, attr = inline_html, html.escape
         out = [
             "<!DOCTYPE html>",
             '<html lang="en"><head><meta charset="utf-8">',
-            f"<title>{e(heading)}</title>",
+            f"<title>{attr(heading)}</title>",
             "<style>body{font-family:sans-serif;max-width:60em;margin:2em auto;padding:0 1em;line-height:1.4}"
             "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #bbb;padding:.2em .5em;"
             "text-align:right}th{background:#eee}figure{margin:1.5em 0}img{max-width:100%}"
-            "figcaption{font-size:.9em}.absent{color:#a33}</style>",
+            "figcaption{font-size:.9em}.absent{color:#a33}code{font-size:.9em;background:#f4f4f4;padding:0 .2em}"
+            "</style>",
             "</head><body>",
             f"<h1>{e(heading)}</h1>",
         ]
-        out += [f"<p>{e(p)}</p>" for p in preface if p]
+        items_open = False
+        for line in preface:
+            if line.startswith("- "):
+                if not items_open:
+                    out.append("<ul>")
+                    items_open = True
+                out.append(f"<li>{e(line[2:])}</li>")
+                continue
+            if items_open:
+                out.append("</ul>")
+                items_open = False
+            if line:
+                out.append(f"<p>{e(line)}</p>")
+        if items_open:
+            out.append("</ul>")
         for title, items in self.sections:
             out.append(f"<h2>{e(title)}</h2>")
             for kind, p in items:
@@ -158,9 +195,10 @@ class Report:
                     out.append("</table>")
                 elif kind == "figure":
                     out.append(
-                        f'<figure><img src="{e(p["svg"])}" alt="{e(p["title"])}" width="800" height="500">'
+                        f'<figure><img src="{attr(p["svg"])}" alt="{attr(p["title"])}" width="800" height="500">'
                         f'<figcaption><b>{e(p["title"])}.</b> {e(p["caption"])} '
-                        f'(<a href="{e(p["png"])}">PNG</a>)</figcaption></figure>'
+                        f'(<a href="{attr(p["png"])}">PNG</a>, <a href="{attr(p["print"])}">PNG at {PRINT_DPI} dpi</a>)'
+                        "</figcaption></figure>"
                     )
                 else:
                     out.append(f'<p class="absent"><b>Absent: {e(p["title"])}.</b> {e(p["reason"])}</p>')
@@ -174,11 +212,65 @@ class Report:
         return "\n".join(out) + "\n"
 
 
+def inline_html(text):
+    """Escaped text with the report's one Markdown inline form, `code`, as <code>."""
+    parts = str(text).split("`")
+    if len(parts) % 2 == 0:  # an unpaired backtick is a character, not markup
+        return html.escape(str(text))
+    return "".join(f"<code>{html.escape(p)}</code>" if i % 2 else html.escape(p) for i, p in enumerate(parts))
+
+
+def small_text(fig):
+    """The drawn texts of fig set below MIN_FONT_PT, as 'text (size pt)'."""
+    from matplotlib.text import Text
+
+    found = {f"{t.get_text()!r} ({t.get_fontsize():g} pt)" for t in fig.findobj(Text)
+             if t.get_visible() and t.get_text().strip() and t.get_fontsize() < MIN_FONT_PT}
+    return ", ".join(sorted(found))
+
+
+def plain(v, spec):
+    """format(v, spec) without a negative zero: -0.3 at '.0f' is '0', not '-0'."""
+    text = format(v, spec)
+    return text.lstrip("-") if math.isfinite(v) and float(text) == 0.0 else text
+
+
 def fmt(v, digits=4):
-    return "-" if not math.isfinite(v) else f"{v:.{digits}g}"
+    return "-" if not math.isfinite(v) else plain(v, f".{digits}g")
 
 
 # ---------------------------------------------------------------- collision figures (Figs. 5-10, 17)
+
+
+XLABEL_TIME = "time from first contact (µs)"
+# A quantity whose magnitude stays below ROUND_OFF times the scale it is a difference of is numerical
+# noise, not physics: it is said so, not plotted as a curve on its own (then misleading) scale.
+ROUND_OFF = 1e-6
+# Two curves closer than this fraction of their range lie under one another at any print size.
+COINCIDE = 0.01
+
+
+def is_round_off(top, scale):
+    return scale > 0 and top <= ROUND_OFF * scale
+
+
+def panel_note(ax, text):
+    ax.text(0.5, 0.5, text, transform=ax.transAxes, ha="center", va="center", wrap=True, fontsize=9,
+            bbox={"boxstyle": "round", "facecolor": "white", "edgecolor": "grey", "alpha": 0.9})
+
+
+def coincidence_note(a, b, unit):
+    """The caption's note when curves a and b coincide on the plot, with how far apart they are."""
+    pairs = [(x, y) for x, y in zip(a, b) if math.isfinite(x) and math.isfinite(y)]
+    if not pairs:
+        return None
+    gap = max(abs(x - y) for x, y in pairs)
+    span = max(max(abs(x), abs(y)) for x, y in pairs)
+    if span == 0 or gap > COINCIDE * span:
+        return None
+    return (f"The two grains' curves coincide (they differ by at most {gap:.2g} {unit}, {100 * gap / span:.2g} % of "
+            "the largest value): the collision is symmetric under exchanging the grains, so each grain gains and "
+            "loses the same energy.")
 
 
 class Collision:
@@ -198,6 +290,30 @@ class Collision:
 
     def t_us(self):
         return [(t - self.start) * 1e6 for t in self.col("t")]
+
+    def peak(self, key):
+        return max((abs(v) for v in finite(self.col(key))), default=0.0)
+
+    def approach_speed(self):
+        """The scale of the contact velocities: the largest normal relative speed at the contact."""
+        return self.peak("v_cz")
+
+    def when(self, t):
+        """'12 µs after first contact' for an absolute time t (s), with no negative zero."""
+        d = (t - self.start) * 1e6
+        if abs(d) < 0.5:
+            return "at first contact"
+        return f"{plain(abs(d), '.0f')} µs {'before' if d < 0 else 'after'} first contact"
+
+    def round_off_note(self, key, scale, what, unit, scale_name, meaning, shown):
+        """A note when column key is round-off next to scale (a quantity that vanishes by symmetry keeps
+        the rounding error of the ~1e5 steps of a contact), else None."""
+        top = self.peak(key)
+        if not is_round_off(top, scale):
+            return None
+        size = "is zero throughout" if top == 0 else (
+            f"stays below {top:.1e} {unit}, {top / scale:.0e} of {scale_name} ({scale:.3g} {unit}): round-off")
+        return f"{what[0].upper()}{what[1:]} {size}, so {shown}; {meaning}."
 
     def shade(self, ax):
         """Compression and restitution as background bands (METHOD.md §3)."""
@@ -227,12 +343,12 @@ def paper_section_4_1(rep, s):
     paper_stage_set = {"positive_deceleration", "reverse_acceleration", "reverse_deceleration"}
     seen = {st["slip"] for st in stages}
     rows = [
-        ["compression (us)", fmt(PAPER_EXAMPLE["compression_us"], 3), fmt(comp_us, 3),
+        ["compression (µs)", fmt(PAPER_EXAMPLE["compression_us"], 3), fmt(comp_us, 3),
          f"{100 * (comp_us / PAPER_EXAMPLE['compression_us'] - 1):+.0f} %: Hertz stiffness of the tip spheres (r = 1.9-2.0 mm) "
          "and the effective mass at the contact set it; the paper's sphere layout is not published"],
-        ["whole contact (us)", fmt(PAPER_EXAMPLE["contact_us"], 3), fmt(dur_us, 3),
-         f"{100 * (dur_us / PAPER_EXAMPLE['contact_us'] - 1):+.0f} %: restitution lasts {fmt(dur_us - comp_us, 3)} us "
-         f"against the paper's {fmt(PAPER_EXAMPLE['contact_us'] - PAPER_EXAMPLE['compression_us'], 3)} us; the shape of "
+        ["whole contact (µs)", fmt(PAPER_EXAMPLE["contact_us"], 3), fmt(dur_us, 3),
+         f"{100 * (dur_us / PAPER_EXAMPLE['contact_us'] - 1):+.0f} %: restitution lasts {fmt(dur_us - comp_us, 3)} µs "
+         f"against the paper's {fmt(PAPER_EXAMPLE['contact_us'] - PAPER_EXAMPLE['compression_us'], 3)} µs; the shape of "
          "the tip (its spheres and their overlap) decides the pulse and the paper's layout is not published"],
         ["peak normal force (N)", "of order 1", fmt(peak, 3),
          f"the normal impulse ({fmt(impulse * 1e3, 3)} mN s) is what the measured rebound demands; spread over the contact "
@@ -243,7 +359,7 @@ def paper_section_4_1(rep, s):
          f"; friction works {fmt(abs(w_t), 2)} J against {fmt(w_n, 2)} J of normal work: the grains meet nearly mirrored "
          "(the scatter of one repeat), so the sliding speed is small and stages change on small fluctuations"],
         ["energy exchange", "rotational energy rises from zero while translational energy falls",
-         f"translational {fmt(d_trans * 1e6, 3)} uJ, rotational {fmt(d_rot * 1e6, 3)} uJ (both grains)",
+         f"translational {fmt(d_trans * 1e6, 3)} µJ, rotational {fmt(d_rot * 1e6, 3)} µJ (both grains)",
          "the same exchange: the eccentric tip contact turns translation into spin" if d_rot > 0 > d_trans else
          "differs from the paper's"],
         ["energetic COR (Eq. 30)", fmt(PAPER_EXAMPLE["energetic_cor"], 3), fmt(num(cor["energetic"]), 3),
@@ -276,76 +392,107 @@ def collision_figures(rep, collisions, example_name):
     cor, contact = s["cor"], s["contact"]
     num = lambda v: fmt(v if v is not None else math.nan)
     rep.table(
-        ["energetic COR (paper, Eq. 30-31)", "energetic, direct work", "kinematic", "kinetic", "contact (us)",
-         "compression (us)", "peak normal force (N)"],
+        ["energetic COR (paper, Eq. 30-31)", "energetic, direct work", "kinematic", "kinetic", "contact (µs)",
+         "compression (µs)", "peak normal force (N)"],
         [[num(cor["energetic"]), num(cor["energetic_direct_work"]), num(cor["kinematic"]), num(cor["kinetic"]),
           num((contact["duration_s"] or math.nan) * 1e6), num((contact["compression_s"] or math.nan) * 1e6),
           num(contact["peak_normal_force_N"])]],
     )
     paper_section_4_1(rep, s)
     t = example.t_us()
-    xlabel = "time from first contact (us)"
+    xlabel = XLABEL_TIME
+    approach = example.approach_speed()
+    ft_noise = example.round_off_note("ft", example.peak("fn"), "the tangential force", "N", "the peak normal force",
+                                      "the contact transmits no friction", "it is not drawn")
 
     def forces(fig):
         ax = fig.add_subplot(1, 1, 1)
         example.shade(ax)
-        ax.plot(t, example.col("fn"), color="black", label="normal force F_n")
-        ax.plot(t, example.col("ft"), color="tab:purple", label="tangential force |F_t|")
-        for k, c in (("ftx", "tab:cyan"), ("fty", "tab:olive"), ("ftz", "tab:brown")):
-            ax.plot(t, example.col(k), color=c, lw=0.8, ls="--", label=f"F_t {k[-1]} component")
+        ax.plot(t, example.col("fn"), color="black", label="normal force Fₙ")
+        if ft_noise:
+            panel_note(ax, ft_noise)
+        else:
+            ax.plot(t, example.col("ft"), color="tab:purple", label="tangential force |Fₜ|")
+            for k, c, ls in (("ftx", "tab:cyan", "--"), ("fty", "tab:olive", ":"), ("ftz", "tab:brown", "-.")):
+                ax.plot(t, example.col(k), color=c, lw=1.0, ls=ls, label=f"Fₜ, {k[-1]} component")
         ax.set_xlabel(xlabel)
         ax.set_ylabel("force on grain 1 (N)")
         ax.legend(loc="upper right")
+        return ft_noise
 
-    rep.figure(titles[0][0], titles[0][1], "Normal force and tangential force (magnitude and space-frame "
-               "components) on grain 1; shaded: compression and restitution.", forces)
+    rep.figure(titles[0][0], titles[0][1], "Normal force and tangential (friction) force on grain 1 from grain 2 "
+               "against the time from first contact: the tangential force as magnitude and as its components in the "
+               "space frame. Shaded: compression (red) and restitution (green).", forces)
 
     def normal_velocity(fig):
         ax = fig.add_subplot(1, 1, 1)
         example.shade(ax)
-        ax.plot(t, example.col("v_cz"), color="black", marker=".", ms=3, label="v_cz")
+        ax.plot(t, example.col("v_cz"), color="black", marker=".", ms=3, label="exported samples")
         ax.axhline(0.0, color="grey", lw=0.8)
         ax.set_xlabel(xlabel)
-        ax.set_ylabel("normal relative velocity v_cz (m/s)")
+        ax.set_ylabel("normal relative velocity at the contact (m/s)")
         ax.legend(loc="lower right")
 
-    rep.figure(titles[1][0], titles[1][1], "Negative while the grains approach (compression), positive while "
-               "they separate (restitution).", normal_velocity)
+    rep.figure(titles[1][0], titles[1][1], "Normal component v_cz of the relative velocity at the contact point "
+               "against the time from first contact, one dot per exported sample: negative while the grains approach "
+               "(compression, red), positive while they separate (restitution, green).", normal_velocity)
+
+    vs_noise = example.round_off_note("vs", approach, "the sliding speed", "m/s", "the normal approach speed",
+                                      "the contact does not slide and the slip angle is undefined",
+                                      "it is drawn on the scale of the approach speed")
 
     def sliding(fig):
         ax = fig.add_subplot(1, 1, 1)
         example.shade(ax)
+        ax.set_xlabel(xlabel)
+        if vs_noise:
+            # Drawn on the scale of the approach speed, where round-off is the flat line it is.
+            ax.plot(t, example.col("vs"), color="tab:red", label="sliding speed")
+            ax.set_ylim(-0.05 * approach, approach)
+            ax.set_ylabel("sliding speed at the contact (m/s)")
+            panel_note(ax, vs_noise)
+            ax.legend(loc="upper right")
+            return vs_noise
         ax.plot(t, example.col("slip_angle_deg"), color="tab:blue", label="slip angle")
         ax.set_ylim(0, 180)
-        ax.set_xlabel(xlabel)
-        ax.set_ylabel("slip angle to the initial sliding direction (deg)", color="tab:blue")
+        ax.set_yticks(range(0, 181, 30))
+        ax.set_ylabel("slip angle to the initial sliding direction (°)", color="tab:blue")
         ax2 = ax.twinx()
-        ax2.plot(t, example.col("vs"), color="tab:red", label="sliding speed")
-        ax2.set_ylabel("sliding speed |v_s| (m/s)", color="tab:red")
+        ax2.plot(t, example.col("vs"), color="tab:red", ls="--", label="sliding speed")
+        ax2.set_ylabel("sliding speed at the contact (m/s)", color="tab:red")
+        ax2.set_ylim(bottom=0)
         ax2.grid(False)
+        ax2.spines["right"].set_visible(True)
+        ax.legend(handles=ax.get_legend_handles_labels()[0] + ax2.get_legend_handles_labels()[0], loc="upper right")
+        return None
 
-    rep.figure(titles[2][0], titles[2][1], "Below 90 deg the contact slides in its initial direction, above "
-               "90 deg in reverse.", sliding)
+    rep.figure(titles[2][0], titles[2][1], "Slip angle (left axis), the direction of the sliding velocity at the "
+               "contact measured from its initial direction (below 90° the contact slides forward, above 90° in "
+               "reverse; undefined while it sticks), and sliding speed |v_s| (right axis, dashed) against the time "
+               "from first contact.", sliding)
 
     def energy(key, ylabel):
         def draw(fig):
             ax = fig.add_subplot(1, 1, 1)
             example.shade(ax)
-            total = None
-            for g in (1, 2):
-                v = [x * 1e6 for x in example.col(f"{key}{g}")]
-                total = v if total is None else [a + b for a, b in zip(total, v)]
-                ax.plot(t, v, color=GRAIN_COLOURS[g - 1], label=f"grain {g}")
-            ax.plot(t, total, color="black", ls="--", label="both grains")
+            per_grain = [[x * 1e6 for x in example.col(f"{key}{g}")] for g in (1, 2)]
+            total = [a + b for a, b in zip(*per_grain)]
+            # Grain 2 is drawn thin and dashed over grain 1's wide line, so both show where they coincide.
+            ax.plot(t, per_grain[0], color=GRAIN_COLOURS[0], lw=3.0, zorder=2, label="grain 1")
+            ax.plot(t, per_grain[1], color=GRAIN_COLOURS[1], lw=1.5, ls="--", zorder=3, label="grain 2")
+            ax.plot(t, total, color="black", lw=1.0, ls="-.", zorder=4, label="both grains")
             ax.set_xlabel(xlabel)
             ax.set_ylabel(ylabel)
             ax.legend(loc="best")
+            return coincidence_note(*per_grain, "µJ")
         return draw
 
-    rep.figure(titles[3][0], titles[3][1], "Translational kinetic energy 1/2 M V^2 of each grain.",
-               energy("ke_trans", "translational kinetic energy (uJ)"))
-    rep.figure(titles[4][0], titles[4][1], "Rotational kinetic energy 1/2 w.I w of each grain.",
-               energy("ke_rot", "rotational kinetic energy (uJ)"))
+    rep.figure(titles[3][0], titles[3][1], "Translational kinetic energy ½MV² of grain 1 (wide line), grain 2 "
+               "(dashed) and both together against the time from first contact.",
+               energy("ke_trans", "translational kinetic energy (µJ)"))
+    rep.figure(titles[4][0], titles[4][1], "Rotational kinetic energy ½ω·Iω of grain 1 (wide line), grain 2 "
+               "(dashed) and both together against the time from first contact.",
+               energy("ke_rot", "rotational kinetic energy (µJ)"))
 
     def velocities(fig):
         before, after = example.rows[0], example.rows[-1]
@@ -361,20 +508,20 @@ def collision_figures(rep, collisions, example_name):
         ax.set_xticks(range(3), names)
         ax.axhline(0.0, color="grey", lw=0.8)
         ax.set_ylabel("velocity (m/s)")
-        ax.legend(fontsize=7)
+        ax.legend()
         ax = fig.add_subplot(1, 2, 2)
         for g in (1, 2):
             for j, (row, when, hatch) in enumerate(((before, "before", ""), (after, "after", "//"))):
                 ax.bar((2 * (g - 1) + j - 1.5) * width, number(row[f"w{g}y"]), width, color=GRAIN_COLOURS[g - 1],
                        hatch=hatch, edgecolor="black", lw=0.5)
-        ax.set_xticks([0.0], ["wY"])
+        ax.set_xticks([0.0], ["ωY"])
         ax.axhline(0.0, color="grey", lw=0.8)
         ax.set_ylabel("angular velocity (rad/s)")
 
-    rep.figure(titles[5][0], titles[5][1], f"Centre-of-mass velocity and angular velocity about Y, at "
-               f"{(number(example.rows[0]['t']) - example.start) * 1e6:.0f} us and "
-               f"{(number(example.rows[-1]['t']) - example.start) * 1e6:.0f} us from first contact; hatched: after.",
-               velocities)
+    first, last = (number(example.rows[i]["t"]) for i in (0, -1))
+    rep.figure(titles[5][0], titles[5][1], f"Centre-of-mass velocity components VX, VY, VZ (left) and angular "
+               f"velocity ωY about the Y axis (right) of grain 1 (blue) and grain 2 (orange), {example.when(first)} "
+               f"(plain bars, before) and {example.when(last)} (hatched, after).", velocities)
 
 
 def force_curves(rep, collisions):
@@ -384,16 +531,34 @@ def force_curves(rep, collisions):
         rep.absent(title, "no collision exports were found")
         return
 
-    def draw(fig):
-        for i, (key, label) in enumerate((("fn", "normal force F_n (N)"), ("ft", "tangential force |F_t| (N)"))):
-            ax = fig.add_subplot(1, 2, i + 1)
-            for c in collisions:
-                ax.plot(c.t_us(), c.col(key), label=c.label)
-            ax.set_xlabel("time from first contact (us)")
-            ax.set_ylabel(label)
-        ax.legend(fontsize=7)
+    # A tangential force that is round-off next to its collision's normal force is left out, and said so.
+    noise = [c for c in collisions if is_round_off(c.peak("ft"), c.peak("fn"))]
+    note = None
+    if noise:
+        top = max(c.peak("ft") / c.peak("fn") for c in noise)
+        which = "every collision" if len(noise) == len(collisions) else ", ".join(c.label for c in noise)
+        size = "zero throughout" if top == 0 else f"below {top:.0e} of the peak normal force, round-off"
+        note = f"Tangential force of {which}: {size}, so it is not drawn; the contact transmits no friction."
 
-    rep.figure("fig17_force_curves", title, "Force on grain 1 of each exported collision.", draw)
+    def draw(fig):
+        styles = ("-", "--", "-.", ":")
+        for i, (key, label) in enumerate((("fn", "normal force Fₙ (N)"), ("ft", "tangential force |Fₜ| (N)"))):
+            ax = fig.add_subplot(1, 2, i + 1)
+            for j, c in enumerate(collisions):
+                if key == "fn" or c not in noise:
+                    ax.plot(c.t_us(), c.col(key), ls=styles[j // 10 % len(styles)], label=c.label)
+            if key == "ft" and len(noise) == len(collisions):
+                ax.set_ylim(0, max(c.peak("fn") for c in collisions))
+                panel_note(ax, note)
+            ax.set_xlabel(XLABEL_TIME)
+            ax.set_ylabel(label)
+            if i == 0:
+                ax.legend(ncols=2 if len(collisions) > 5 else 1, fontsize=8)
+        return note
+
+    rep.figure("fig17_force_curves", title, "Normal force (left) and magnitude of the tangential force (right) on "
+               "grain 1 against the time from first contact, one line per exported collision (impact angle, impact "
+               "velocity).", draw)
 
 
 # ---------------------------------------------------------------- calibration figures (Figs. 11, 15, 16)
@@ -438,31 +603,34 @@ def calibration_figures(rep, campaign):
                 lo, hi = min(xs), max(xs)
                 pad = 0.05 * (hi - lo if hi > lo else 1.0)
                 grid = [lo - pad + (hi - lo + 2 * pad) * i / 100 for i in range(101)]
-                ax.plot(grid, grid, color="grey", ls=":", label="e_calculated = e_input")
+                ax.plot(grid, grid, color="grey", ls=":", label="calculated = input")
                 if golden:
                     ax.plot(*zip(*golden), "s", mfc="none", color="tab:grey", label="golden-section runs")
                 if sweep:
                     ax.plot(*zip(*sweep), "o", color="tab:blue", label="single-factor sweep runs")
                 if all(math.isfinite(v) for v in k):
                     ax.plot(grid, [k[2] * e * e + k[1] * e + k[0] for e in grid], color="tab:blue",
-                            label=f"fit {k[2]:.3g} e^2 {k[1]:+.3g} e {k[0]:+.3g}")
+                            label=f"quadratic fit {k[2]:.3g} e² {k[1]:+.3g} e {k[0]:+.3g}".replace("-", "−"))
                 if math.isfinite(e_cal):
                     ax.plot([e_cal], [e_cal], "*", ms=14, color="tab:red", label=f"calibrated {e_cal:.3f}")
-                ax.set_xlabel("input COR e_input")
-                ax.set_ylabel(f"calculated COR e_calculated ({cor})")
+                ax.set_xlabel("input COR")
+                ax.set_ylabel(f"calculated COR ({cor.replace('_', ' ')})")
                 ax.legend(loc="best")
 
             rep.figure(f"fig11_fit_{condition_slug(angle, speed)}", f"{title11} ({condition_label(angle, speed)})",
-                       "Each point is one simulation; the calibrated COR is where the fit meets the diagonal.", draw)
+                       f"The COR calculated from each simulation of the calibration at this condition (the {cor.replace('_', ' ')} COR) "
+                       "against its input COR: single-factor sweep runs (dots) and golden-section runs (open squares), the "
+                       "quadratic fit through them and the diagonal calculated = input; the calibrated COR (star) is where "
+                       "the fit meets the diagonal.", draw)
 
     title15 = "Fig. 15: input against calculated COR for kinematic and calibrated input"
     rows = read_csv(ivc_path) if ivc_path else []
     if not rows:
         rep.absent(title15, "needs input_vs_calculated.csv of a campaign")
     else:
-        rep.table(["angle (deg)", "velocity (m/s)", "input", "e_input", "e_calculated (mean +- sd)", "difference"],
+        rep.table(["angle (deg)", "velocity (m/s)", "input", "e_input", "e_calculated (mean ± sd)", "difference"],
                   [[r["impact_angle_deg"], r["impact_velocity_m_s"], r["input"], fmt(number(r["input_cor"])),
-                    f"{fmt(number(r['calculated_mean']))} +- {fmt(number(r['calculated_sd']))}",
+                    f"{fmt(number(r['calculated_mean']))} ± {fmt(number(r['calculated_sd']))}",
                     fmt(number(r["difference"]), 3)] for r in rows])
 
         def draw(fig):
@@ -481,18 +649,21 @@ def calibration_figures(rep, campaign):
                             capsize=3, label=f"{kind} COR as input")
                 labels = [condition_label(number(r["impact_angle_deg"]), number(r["impact_velocity_m_s"])) for r in sel]
                 ax2.plot(range(len(sel)), [number(r["difference"]) for r in sel], marker, color=colour, label=kind)
-                ax2.set_xticks(range(len(sel)), labels, rotation=60, ha="right", fontsize=7)
+                ax2.set_xticks(range(len(sel)), labels, rotation=45, ha="right", rotation_mode="anchor")
             f = finite(allx)
             if f:
-                ax.plot([min(f), max(f)], [min(f), max(f)], color="grey", ls=":", label="e_calculated = e_input")
-            ax.set_xlabel("input COR e_input")
-            ax.set_ylabel("calculated COR e_calculated")
-            ax.legend(fontsize=7)
+                ax.plot([min(f), max(f)], [min(f), max(f)], color="grey", ls=":", label="calculated = input")
+            ax.set_xlabel("input COR")
+            ax.set_ylabel("calculated COR (mean ± sd)")
+            ax.legend()
             ax2.axhline(0.0, color="grey", lw=0.8)
-            ax2.set_ylabel("e_calculated - e_input")
+            ax2.set_ylabel("calculated − input COR")
+            ax2.legend()
 
-        rep.figure("fig15_input_vs_calculated", title15, "A COR that reproduces itself lies on the diagonal (left) "
-                   "and at zero difference (right).", draw)
+        rep.figure("fig15_input_vs_calculated", title15, "Left: the COR calculated from the simulations (mean ± sd "
+                   "over the repeats) against the input COR, with the measured kinematic COR (circles) and the "
+                   "calibrated COR (squares) as input; a COR that reproduces itself lies on the diagonal. Right: the "
+                   "difference calculated − input per impact condition, zero for a COR that reproduces itself.", draw)
 
     title16 = "Fig. 16: energetic COR against impact angle and impact velocity"
     usable = [r for r in calibration if math.isfinite(number(r["calibrated_cor"]))]
@@ -536,11 +707,15 @@ def calibration_figures(rep, campaign):
                             color="tab:orange", capsize=3, label="measured kinematic COR")
                 ax.set_xlabel(xlabel)
                 ax.set_ylabel("coefficient of restitution")
-                ax.set_title(fixed, fontsize=9)
-            ax.legend(fontsize=7)
+                ax.set_title(fixed)
+            ax.legend()
 
-        rep.figure("fig16_cor_vs_condition", title16, "Calibrated energetic COR with its confidence interval; the "
-                   "measured kinematic COR (mean +- sd) for reference.", draw)
+        measured = all(math.isfinite(number(r.get("energetic_cor"))) for r in usable)
+        shown = ("the energetic COR of the calibrated collision (mean ± sd) and the calibrated input COR" if measured
+                 else "the calibrated energetic COR with its confidence interval")
+        rep.figure("fig16_cor_vs_condition", title16, f"Against the impact angle (left) and the impact velocity "
+                   f"(right), each at the fixed value with most conditions: {shown}, and the measured kinematic COR "
+                   "(mean ± sd) for reference.", draw)
 
 
 # ---------------------------------------------------------------- simulation against experiment (Figs. 13-14)
@@ -580,7 +755,7 @@ def measured_figures(rep, campaign):
     judged = [r for r in rows if r["inside_2sd"] in ("0", "1")]
     rel = [number(r["relative_error"]) for r in rows if r["quantity"] != "vy"]
     rep.section("Measured calibration against the experiment")
-    rep.text(f"Inside the experiment's mean +- 2 sd: {sum(r['inside_2sd'] == '1' for r in judged)} of {len(judged)} "
+    rep.text(f"Inside the experiment's mean ± 2 sd: {sum(r['inside_2sd'] == '1' for r in judged)} of {len(judged)} "
              f"values; mean relative error on VX, VZ and wY: {fmt(100 * sum(rel) / len(rel) if rel else math.nan, 3)} %.")
     names = {q: (label, unit) for q, label, unit in QUANTITIES}
     trends_text(rep, rows, campaign)
@@ -588,8 +763,8 @@ def measured_figures(rep, campaign):
         sel = [r for r in rows if r["grain"] == grain]
 
         def draw(fig, sel=sel):
-            for i, (q, label, unit) in enumerate(QUANTITIES):
-                ax = fig.add_subplot(2, 2, i + 1)
+            axes = fig.subplots(2, 2, sharex=True).flat
+            for ax, (q, label, unit) in zip(axes, QUANTITIES):
                 qs = [r for r in sel if r["quantity"] == q]
                 x = list(range(len(qs)))
                 for side, colour, offset, lab in (("simulated", "tab:blue", -0.15, "simulation"),
@@ -598,18 +773,22 @@ def measured_figures(rep, campaign):
                     e = [number(r[f"{side}_sd"]) for r in qs]
                     ax.errorbar([v + offset for v in x], y, yerr=[v if math.isfinite(v) else 0.0 for v in e],
                                 fmt="o" if side == "simulated" else "s", color=colour, capsize=2, label=lab)
-                ax.set_xticks(x, [condition_label(number(r["impact_angle_deg"]), number(r["impact_velocity_m_s"]))
-                                  for r in qs], rotation=60, fontsize=6)
-                ax.set_ylabel(f"|{label}| ({unit})", fontsize=8)
-            ax.legend(fontsize=7)
+                # Shared x axis: the conditions are named once, under the lower panels.
+                ax.set_xticks(x, [short_condition(number(r["impact_angle_deg"]), number(r["impact_velocity_m_s"]))
+                                  for r in qs], rotation=90)
+                ax.set_ylabel(f"|{label}| ({unit})")
+            axes[1].legend()
+            fig.supxlabel("impact condition: angle (°) / velocity (m/s)", fontsize=9)
 
         rep.figure(f"fig{12 + int(grain)}_measured_grain{grain}",
                    f"Fig. {12 + int(grain)}: grain {grain}, simulated (calibrated inputs) against measured",
-                   "Magnitudes, mean +- sd over 5 repeats on each side (the paper prints magnitudes).", draw)
-    rep.table(["condition", "grain", "quantity", "simulated", "measured mean +- sd", "inside 2 sd", "rel. error"],
+                   f"Magnitudes of grain {grain}'s velocity components VX, VY, VZ and angular velocity ωY after the "
+                   "collision, per impact condition: simulation with the calibrated inputs (circles) and experiment "
+                   "(squares), mean ± sd over 5 repeats on each side (the paper prints magnitudes).", draw)
+    rep.table(["condition", "grain", "quantity", "simulated", "measured mean ± sd", "inside 2 sd", "rel. error"],
               [[condition_label(number(r["impact_angle_deg"]), number(r["impact_velocity_m_s"])), r["grain"],
                 f"{names[r['quantity']][0]} ({names[r['quantity']][1]})", fmt(number(r["simulated_mean"])),
-                f"{fmt(number(r['measured_mean']))} +- {fmt(number(r['measured_sd']))}",
+                f"{fmt(number(r['measured_mean']))} ± {fmt(number(r['measured_sd']))}",
                 {"1": "yes", "0": "no"}.get(r["inside_2sd"], "-"), fmt(number(r["relative_error"]), 3)] for r in rows])
 
 
@@ -623,17 +802,17 @@ def verification_figures(rep, manifest):
         return
     rows = read_csv(path)
     names = {q: (label, unit) for q, label, unit in QUANTITIES}
-    rep.table(["condition", "quantity", "grain", "simulated mean +- sd", "measured mean +- sd", "difference",
+    rep.table(["condition", "quantity", "grain", "simulated mean ± sd", "measured mean ± sd", "difference",
                "rel. error", "inside 2 sd", "Welch p"],
               [[condition_label(number(r["impact_angle_deg"]), number(r["impact_velocity_m_s"])),
                 f"{names[r['quantity']][0]} ({names[r['quantity']][1]})", r["grain"],
-                f"{fmt(number(r['sim_mean']))} +- {fmt(number(r['sim_sd']))}",
-                f"{fmt(number(r['exp_mean']))} +- {fmt(number(r['exp_sd']))}", fmt(number(r["difference"])),
+                f"{fmt(number(r['sim_mean']))} ± {fmt(number(r['sim_sd']))}",
+                f"{fmt(number(r['exp_mean']))} ± {fmt(number(r['exp_sd']))}", fmt(number(r["difference"])),
                 fmt(number(r["relative_error"]), 3), {"1": "yes", "0": "no"}.get(r["inside_2sd"], "-"),
                 fmt(number(r["welch_p"]), 3)] for r in rows])
     judged = [r for r in rows if r["inside_2sd"] in ("0", "1")]
     rel = finite([number(r["relative_error"]) for r in rows])
-    rep.text(f"Inside measured mean +- 2 sd: {sum(r['inside_2sd'] == '1' for r in judged)} of {len(judged)}; "
+    rep.text(f"Inside measured mean ± 2 sd: {sum(r['inside_2sd'] == '1' for r in judged)} of {len(judged)}; "
              f"mean relative error {fmt(sum(rel) / len(rel) if rel else math.nan, 3)}. VZ is referred to the "
              "separation instant on both sides (docs/laboratory.md).")
     conditions = []
@@ -658,10 +837,11 @@ def verification_figures(rep, manifest):
                 ax.set_xticks(range(len(qs)), [f"grain {g}" for g in grains])
                 ax.axhline(0.0, color="grey", lw=0.8)
                 ax.set_ylabel(f"{label} ({unit})")
-            ax.legend(fontsize=7)
+            ax.legend()
 
         rep.figure(f"fig13_verification_{condition_slug(angle, speed)}", f"{title} ({condition_label(angle, speed)})",
-                   "Mean +- sd over the repeats of each side.", draw)
+                   "Velocity components VX, VY, VZ and angular velocity ωY of each grain after the collision: "
+                   "simulation (blue) and experiment (orange), mean ± sd over the repeats of each side.", draw)
 
 
 def main():
@@ -682,8 +862,8 @@ def main():
     preface = [f"Campaign folder: `{manifest.get('source', '')}`.", "", "Inputs:"]
     preface += [f"- {name}: `{path}`" if path else f"- {name}: absent" for name, path in manifest.get("inputs", [])]
     out = Path(manifest["out"])
-    (out / "report.md").write_text(rep.markdown(heading, preface))
-    (out / "report.html").write_text(rep.html(heading, [p.lstrip("- ") for p in preface]))
+    (out / "report.md").write_text(rep.markdown(heading, preface), encoding="utf-8")
+    (out / "report.html").write_text(rep.html(heading, preface), encoding="utf-8")
     print(f"{out / 'report.md'}: {len(rep.figures())} figures, {len(rep.absents())} absent")
     for fig in rep.figures():
         print(f"  {fig['png']}  {fig['svg']}")

@@ -6,10 +6,12 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -356,16 +358,20 @@ void write_campaign(const fs::path& dir) {
 }
 
 // PNG checks without imaging libraries: signature, IHDR size, and the decoded pixels (zlib + the five
-// PNG row filters) hold many colours, i.e. something was drawn.
+// PNG row filters) hold many colours, i.e. something was drawn, and none but white on the outermost
+// pixels (ink there is text or lines cut off at the edge). With --size-only, the IHDR size alone.
 const char* kPngCheck = R"(import struct, sys, zlib
 def paeth(a, b, c):
     p = a + b - c
     pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
     return a if pa <= pb and pa <= pc else (b if pb <= pc else c)
-for path in sys.argv[1:]:
+size_only = sys.argv[1] == '--size-only'
+for path in sys.argv[1 + size_only:]:
     data = open(path, 'rb').read()
     if data[:8] != b'\x89PNG\r\n\x1a\n':
         print(path, 'nosig'); continue
+    if size_only:
+        print(path, *struct.unpack('>II', data[16:24])); continue
     pos, idat = 8, b''
     while pos < len(data):
         n, kind = struct.unpack('>I4s', data[pos:pos + 8])
@@ -382,6 +388,7 @@ for path in sys.argv[1:]:
     stride = w * bpp
     prev = bytearray(stride)
     colours = set()
+    edge_ink = 0
     for y in range(h):
         f = raw[y * (stride + 1)]
         line = bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
@@ -392,9 +399,39 @@ for path in sys.argv[1:]:
             line[i] = (line[i] + (0, a, b, (a + b) // 2, paeth(a, b, c))[f]) & 255
         for x in range(0, stride, bpp * 3):
             colours.add(bytes(line[x:x + bpp]))
+        edge = range(0, stride, bpp) if y in (0, h - 1) else (0, stride - bpp)
+        edge_ink += sum(1 for x in edge if any(v != 255 for v in line[x:x + 3]))
         prev = line
-    print(path, w, h, len(colours))
+    print(path, w, h, len(colours), edge_ink)
 )";
+
+// matplotlib draws SVG text as glyph paths scaled by font size / 100 (`scale(s -s)`): every text of a
+// figure is at least 8 pt, readable when printed.
+void expect_readable_svg_text(const std::string& svg) {
+  static const std::regex glyphs(R"(scale\(([0-9.]+) -\1\))");
+  std::size_t texts = 0;
+  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), glyphs); it != std::sregex_iterator(); ++it, ++texts)
+    EXPECT_GE(std::stod((*it)[1].str()) * 100.0, 8.0 - 1e-9) << (*it)[0].str();
+  EXPECT_GT(texts, 5u);  // title, axis labels, ticks
+}
+
+// What a referee reads in both report files: µs and µJ (never "us"/"uJ"), no negative zero, and in the
+// HTML inline code as <code>, no Markdown backticks left.
+void expect_referee_text(const std::string& md, const std::string& page) {
+  static const std::regex ascii_micro(R"(\bu[sJ]\b)");
+  static const std::regex negative_zero(R"((^|[^\w.])-0(\.0*)?(?![\w.]))");
+  for (const std::string* text : {&md, &page}) {
+    std::smatch m;
+    EXPECT_FALSE(std::regex_search(*text, m, ascii_micro)) << m.str() << " in ..." << m.prefix().str().substr(
+        std::max<std::ptrdiff_t>(0, m.prefix().length() - 80));
+    EXPECT_FALSE(std::regex_search(*text, m, negative_zero)) << m.str() << " after ..." << m.prefix().str().substr(
+        std::max<std::ptrdiff_t>(0, m.prefix().length() - 80));
+  }
+  EXPECT_NE(md.find("µs"), std::string::npos);
+  EXPECT_NE(md.find("`"), std::string::npos);  // the Markdown has inline code ...
+  EXPECT_EQ(page.find('`'), std::string::npos);  // ... which the HTML renders
+  EXPECT_NE(page.find("<code>"), std::string::npos);
+}
 
 TEST(CliReport, WritesEveryFigureOfASmallCampaign) {
   const std::string py = report_python();
@@ -418,7 +455,7 @@ TEST(CliReport, WritesEveryFigureOfASmallCampaign) {
       "fig09_rotational_energy", "fig10_velocities", "fig11_fit_60deg_0p9ms", "fig11_fit_50deg_0p9ms",
       "fig11_fit_60deg_1p3ms", "fig13_verification_60deg_0p9ms", "fig15_input_vs_calculated",
       "fig16_cor_vs_condition", "fig17_force_curves"};
-  std::string pngs;
+  std::string pngs, prints;
   for (const std::string& f : figures) {
     SCOPED_TRACE(f);
     const fs::path png = out / "figures" / (f + ".png");
@@ -428,9 +465,11 @@ TEST(CliReport, WritesEveryFigureOfASmallCampaign) {
     const std::string s = slurp(svg);
     EXPECT_EQ(s.rfind("<?xml", 0), 0u);
     EXPECT_NE(s.find("<svg"), std::string::npos);
+    expect_readable_svg_text(s);
     EXPECT_NE(md.find("figures/" + f + ".png"), std::string::npos);
     EXPECT_NE(page.find("figures/" + f + ".svg"), std::string::npos);
     pngs += " " + quoted(png);
+    prints += " " + quoted(out / "figures" / "print" / (f + ".png"));
   }
   EXPECT_NE(md.find("None: every figure was drawn."), std::string::npos);
   const auto check = write(dir, "check_png.py", kPngCheck);
@@ -441,17 +480,61 @@ TEST(CliReport, WritesEveryFigureOfASmallCampaign) {
   for (std::string path; lines >> path;) {
     SCOPED_TRACE(path);
     int w = 0, h = 0;
-    std::size_t colours = 0;
-    lines >> w >> h >> colours;
+    std::size_t colours = 0, edge_ink = 0;
+    lines >> w >> h >> colours >> edge_ink;
     EXPECT_EQ(w, 800);
     EXPECT_EQ(h, 500);
     EXPECT_GT(colours, 20u);  // axes, text, several lines: far from a blank or single-colour image
+    EXPECT_EQ(edge_ink, 0u);  // nothing cut off at the canvas edge
     ++checked;
   }
   EXPECT_EQ(checked, figures.size());
+  // The print copies: the same 8 x 5 in at 300 dpi.
+  const CommandResult p = run_shell(py + " " + quoted(check) + " --size-only" + prints);
+  ASSERT_EQ(p.exit_code, 0) << p.err;
+  std::istringstream sizes(p.out);
+  checked = 0;
+  for (std::string path; sizes >> path;) {
+    int w = 0, h = 0;
+    sizes >> w >> h;
+    EXPECT_EQ(w, 2400) << path;
+    EXPECT_EQ(h, 1500) << path;
+    ++checked;
+  }
+  EXPECT_EQ(checked, figures.size());
+  expect_referee_text(md, page);
+  // The synthetic collisions are point-symmetric (equal grains, opposite velocities): the grains' energy
+  // curves coincide and the captions say so; they slide, so no quantity is called round-off.
+  for (const char* fig : {"*Fig. 8: translational kinetic energy.*", "*Fig. 9: rotational kinetic energy.*"}) {
+    const std::size_t at = md.find(fig);
+    ASSERT_NE(at, std::string::npos) << fig;
+    EXPECT_NE(md.substr(at, md.find('\n', at) - at).find("curves coincide"), std::string::npos) << fig;
+  }
+  for (const char* note : {"transmits no friction", "does not slide"}) EXPECT_EQ(md.find(note), std::string::npos) << note;
   // The figure data was prepared by cordem: the example's series and the verification table.
   EXPECT_TRUE(fs::is_regular_file(out / "data" / "collision_60deg_0.9ms.csv"));
   EXPECT_TRUE(fs::is_regular_file(out / "data" / "verification_table.csv"));
+}
+
+// A head-on collision of equal spheres has no tangential force and no sliding: whatever the export holds
+// there is zero or round-off, which the captions say instead of plotting it at its own scale.
+TEST(CliReport, SaysSoWhenAQuantityIsRoundOff) {
+  const std::string py = report_python();
+  ASSERT_FALSE(py.empty()) << "no python3 with matplotlib";
+  const auto dir = scratch_dir("CliReport.RoundOff");
+  write_collision_export(dir / "collisions" / "90deg_0.5ms", 0.5, 0.0);
+  const CommandResult r = run_cordem("report " + quoted(dir) + " --python " + py);
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  const std::string md = slurp(dir / "report" / "report.md");
+  const auto caption = [&](const std::string& fig) {
+    const std::size_t at = md.find("*" + fig);
+    return at == std::string::npos ? std::string() : md.substr(at, md.find('\n', at) - at);
+  };
+  EXPECT_NE(caption("Fig. 5:").find("so it is not drawn; the contact transmits no friction."), std::string::npos)
+      << caption("Fig. 5:");
+  EXPECT_NE(caption("Fig. 7:").find("the contact does not slide and the slip angle is undefined"), std::string::npos)
+      << caption("Fig. 7:");
+  EXPECT_NE(caption("Fig. 17:").find("Tangential force of every collision:"), std::string::npos) << caption("Fig. 17:");
 }
 
 TEST(CliReport, ListsFiguresWithoutDataAsAbsent) {
