@@ -67,7 +67,7 @@ def finite(values):
 
 
 def condition_label(angle, speed):
-    return f"{angle:g} deg, {speed:g} m/s"
+    return f"{angle:g}°, {speed:g} m/s"
 
 
 def short_condition(angle, speed):
@@ -259,8 +259,33 @@ def panel_note(ax, text):
             bbox={"boxstyle": "round", "facecolor": "white", "edgecolor": "grey", "alpha": 0.9})
 
 
-def coincidence_note(a, b, unit):
-    """The caption's note when curves a and b coincide on the plot, with how far apart they are."""
+def panels(fig, nrows=1, ncols=1, sharex=False):
+    """A grid of axes under a row that holds the figure's one legend, outside the data so that it hides
+    none of it; returns (legend axes, [axes row by row]). With sharex only the bottom row has tick labels."""
+    grid = fig.add_gridspec(nrows + 1, ncols, height_ratios=[0.01] + [1.0] * nrows)
+    legend_ax = fig.add_subplot(grid[0, :])
+    legend_ax.axis("off")
+    axes = []
+    for r in range(nrows):
+        for c in range(ncols):
+            axes.append(fig.add_subplot(grid[r + 1, c], sharex=axes[c] if sharex and r else None))
+    if sharex:
+        for ax in axes[:-ncols]:
+            ax.tick_params(labelbottom=False)
+    return legend_ax, axes
+
+
+def legend_row(legend_ax, axes, ncols=4):
+    """One legend in the row from panels(), of every labelled artist of axes, each label once."""
+    entries = {}
+    for ax in axes:
+        for handle, label in zip(*ax.get_legend_handles_labels()):
+            entries.setdefault(label, handle)
+    legend_ax.legend(entries.values(), entries.keys(), loc="center", ncols=min(ncols, len(entries)), frameon=False)
+
+
+def coincidence_note(a, b, unit, reason):
+    """The caption's note when curves a and b coincide on the plot: how far apart they are, and why."""
     pairs = [(x, y) for x, y in zip(a, b) if math.isfinite(x) and math.isfinite(y)]
     if not pairs:
         return None
@@ -268,9 +293,8 @@ def coincidence_note(a, b, unit):
     span = max(max(abs(x), abs(y)) for x, y in pairs)
     if span == 0 or gap > COINCIDE * span:
         return None
-    return (f"The two grains' curves coincide (they differ by at most {gap:.2g} {unit}, {100 * gap / span:.2g} % of "
-            "the largest value): the collision is symmetric under exchanging the grains, so each grain gains and "
-            "loses the same energy.")
+    return (f"The two grains' curves coincide, grain 2's dashed line on grain 1's wide one: they differ by at most "
+            f"{gap:.2g} {unit}, {plain(100 * gap / span, '.2g')} % of the largest value{reason}.")
 
 
 class Collision:
@@ -366,7 +390,7 @@ def paper_section_4_1(rep, s):
          "the paper's value is its fixed point F(e) = e; cordem's is the energetic COR of the collision that matches the "
          "measured velocities, whose input COR is higher (EDEM's damping of two tip pairs with the clump masses)"],
     ]
-    rep.text("Comparison with the paper's Section 4.1 (60 deg, 0.9 m/s), point by point:")
+    rep.text("Comparison with the paper's Section 4.1 (60°, 0.9 m/s), point by point:")
     rep.table(["quantity", "paper", "cordem", "difference and why"], rows)
 
 
@@ -406,23 +430,28 @@ def collision_figures(rep, collisions, example_name):
                                       "the contact transmits no friction", "it is not drawn")
 
     def forces(fig):
-        ax = fig.add_subplot(1, 1, 1)
-        example.shade(ax)
-        ax.plot(t, example.col("fn"), color="black", label="normal force Fₙ")
+        # Friction is a few per cent of the normal force: each gets a panel at its own scale.
+        legend_ax, (top, bottom) = panels(fig, 2, 1, sharex=True)
+        for ax in (top, bottom):
+            example.shade(ax)
+        top.plot(t, example.col("fn"), color="black", label="normal force Fₙ")
+        top.set_ylabel("normal force (N)")
+        bottom.set_xlabel(xlabel)
+        bottom.set_ylabel("tangential force (N)")
         if ft_noise:
-            panel_note(ax, ft_noise)
+            panel_note(bottom, ft_noise)
+            bottom.set_ylim(-0.05 * example.peak("fn"), example.peak("fn"))
         else:
-            ax.plot(t, example.col("ft"), color="tab:purple", label="tangential force |Fₜ|")
+            bottom.plot(t, example.col("ft"), color="tab:purple", lw=2.0, label="tangential force |Fₜ|")
             for k, c, ls in (("ftx", "tab:cyan", "--"), ("fty", "tab:olive", ":"), ("ftz", "tab:brown", "-.")):
-                ax.plot(t, example.col(k), color=c, lw=1.0, ls=ls, label=f"Fₜ, {k[-1]} component")
-        ax.set_xlabel(xlabel)
-        ax.set_ylabel("force on grain 1 (N)")
-        ax.legend(loc="upper right")
+                bottom.plot(t, example.col(k), color=c, lw=1.2, ls=ls, label=f"Fₜ, {k[-1]} component")
+            bottom.axhline(0.0, color="grey", lw=0.8)
+        legend_row(legend_ax, (top, bottom), ncols=4)
         return ft_noise
 
-    rep.figure(titles[0][0], titles[0][1], "Normal force and tangential (friction) force on grain 1 from grain 2 "
-               "against the time from first contact: the tangential force as magnitude and as its components in the "
-               "space frame. Shaded: compression (red) and restitution (green).", forces)
+    rep.figure(titles[0][0], titles[0][1], "Forces on grain 1 from grain 2 against the time from first contact: "
+               "normal force (top) and tangential (friction) force (bottom), as magnitude and as its components in "
+               "the space frame. Shaded: compression (red) and restitution (green).", forces)
 
     def normal_velocity(fig):
         ax = fig.add_subplot(1, 1, 1)
@@ -442,7 +471,7 @@ def collision_figures(rep, collisions, example_name):
                                       "it is drawn on the scale of the approach speed")
 
     def sliding(fig):
-        ax = fig.add_subplot(1, 1, 1)
+        legend_ax, (ax,) = panels(fig)
         example.shade(ax)
         ax.set_xlabel(xlabel)
         if vs_noise:
@@ -451,7 +480,7 @@ def collision_figures(rep, collisions, example_name):
             ax.set_ylim(-0.05 * approach, approach)
             ax.set_ylabel("sliding speed at the contact (m/s)")
             panel_note(ax, vs_noise)
-            ax.legend(loc="upper right")
+            legend_row(legend_ax, [ax])
             return vs_noise
         ax.plot(t, example.col("slip_angle_deg"), color="tab:blue", label="slip angle")
         ax.set_ylim(0, 180)
@@ -463,7 +492,7 @@ def collision_figures(rep, collisions, example_name):
         ax2.set_ylim(bottom=0)
         ax2.grid(False)
         ax2.spines["right"].set_visible(True)
-        ax.legend(handles=ax.get_legend_handles_labels()[0] + ax2.get_legend_handles_labels()[0], loc="upper right")
+        legend_row(legend_ax, [ax, ax2])
         return None
 
     rep.figure(titles[2][0], titles[2][1], "Slip angle (left axis), the direction of the sliding velocity at the "
@@ -484,8 +513,23 @@ def collision_figures(rep, collisions, example_name):
             ax.set_xlabel(xlabel)
             ax.set_ylabel(ylabel)
             ax.legend(loc="best")
-            return coincidence_note(*per_grain, "µJ")
+            return coincidence_note(*per_grain, "µJ", reasons[key])
         return draw
+
+    # Why the grains' energies can coincide: grain 2 moving as grain 1's mirror image, each velocity
+    # (or angular velocity) component equal in magnitude, which the data show or do not.
+    def mirrored(prefix, what):
+        c1 = [[abs(number(r[f"{prefix}1{a}"])) for a in "xyz"] for r in example.rows]
+        c2 = [[abs(number(r[f"{prefix}2{a}"])) for a in "xyz"] for r in example.rows]
+        gap = max((math.dist(a, b) for a, b in zip(c1, c2)), default=math.nan)
+        top = max((math.hypot(*a) for a in c1), default=math.nan)
+        if not (math.isfinite(gap) and top > 0 and gap <= COINCIDE * top):
+            return ""
+        return (f"; each {what} component of grain 2 matches grain 1's in magnitude to within "
+                f"{plain(100 * gap / top, '.2g')} % of the largest: the two grains move as mirror images of each "
+                "other (a nearly mirror-symmetric collision)")
+
+    reasons = {"ke_trans": mirrored("v", "velocity"), "ke_rot": mirrored("w", "angular velocity")}
 
     rep.figure(titles[3][0], titles[3][1], "Translational kinetic energy ½MV² of grain 1 (wide line), grain 2 "
                "(dashed) and both together against the time from first contact.",
@@ -496,7 +540,7 @@ def collision_figures(rep, collisions, example_name):
 
     def velocities(fig):
         before, after = example.rows[0], example.rows[-1]
-        ax = fig.add_subplot(1, 2, 1)
+        legend_ax, (ax, ax_w) = panels(fig, 1, 2)
         names = ["VX", "VY", "VZ"]
         width = 0.2
         for g in (1, 2):
@@ -508,8 +552,8 @@ def collision_figures(rep, collisions, example_name):
         ax.set_xticks(range(3), names)
         ax.axhline(0.0, color="grey", lw=0.8)
         ax.set_ylabel("velocity (m/s)")
-        ax.legend()
-        ax = fig.add_subplot(1, 2, 2)
+        legend_row(legend_ax, [ax])
+        ax = ax_w
         for g in (1, 2):
             for j, (row, when, hatch) in enumerate(((before, "before", ""), (after, "after", "//"))):
                 ax.bar((2 * (g - 1) + j - 1.5) * width, number(row[f"w{g}y"]), width, color=GRAIN_COLOURS[g - 1],
@@ -542,8 +586,8 @@ def force_curves(rep, collisions):
 
     def draw(fig):
         styles = ("-", "--", "-.", ":")
-        for i, (key, label) in enumerate((("fn", "normal force Fₙ (N)"), ("ft", "tangential force |Fₜ| (N)"))):
-            ax = fig.add_subplot(1, 2, i + 1)
+        legend_ax, axes = panels(fig, 1, 2)
+        for ax, (key, label) in zip(axes, (("fn", "normal force Fₙ (N)"), ("ft", "tangential force |Fₜ| (N)"))):
             for j, c in enumerate(collisions):
                 if key == "fn" or c not in noise:
                     ax.plot(c.t_us(), c.col(key), ls=styles[j // 10 % len(styles)], label=c.label)
@@ -552,8 +596,7 @@ def force_curves(rep, collisions):
                 panel_note(ax, note)
             ax.set_xlabel(XLABEL_TIME)
             ax.set_ylabel(label)
-            if i == 0:
-                ax.legend(ncols=2 if len(collisions) > 5 else 1, fontsize=8)
+        legend_row(legend_ax, axes[:1], ncols=5)
         return note
 
     rep.figure("fig17_force_curves", title, "Normal force (left) and magnitude of the tangential force (right) on "
@@ -572,7 +615,7 @@ def calibration_figures(rep, campaign):
     rep.section("Calibration")
     if calibration:
         rep.table(
-            ["angle (deg)", "velocity (m/s)", "e_K", "status", "calibrated COR", "CI", "fit k2, k1, k0", "R^2"],
+            ["angle (°)", "velocity (m/s)", "e_K", "status", "calibrated COR", "CI", "fit k2, k1, k0", "R^2"],
             [[r["impact_angle_deg"], r["impact_velocity_m_s"], r["kinematic_cor_mean"], r.get("status", ""),
               fmt(number(r["calibrated_cor"])),
               f"[{fmt(number(r.get('ci_low')))}, {fmt(number(r.get('ci_high')))}]",
@@ -628,14 +671,13 @@ def calibration_figures(rep, campaign):
     if not rows:
         rep.absent(title15, "needs input_vs_calculated.csv of a campaign")
     else:
-        rep.table(["angle (deg)", "velocity (m/s)", "input", "e_input", "e_calculated (mean ± sd)", "difference"],
+        rep.table(["angle (°)", "velocity (m/s)", "input", "e_input", "e_calculated (mean ± sd)", "difference"],
                   [[r["impact_angle_deg"], r["impact_velocity_m_s"], r["input"], fmt(number(r["input_cor"])),
                     f"{fmt(number(r['calculated_mean']))} ± {fmt(number(r['calculated_sd']))}",
                     fmt(number(r["difference"]), 3)] for r in rows])
 
         def draw(fig):
-            ax = fig.add_subplot(1, 2, 1)
-            ax2 = fig.add_subplot(1, 2, 2)
+            legend_ax, (ax, ax2) = panels(fig, 1, 2)
             allx = []
             for kind, colour, marker in (("kinematic", "tab:orange", "o"), ("calibrated", "tab:blue", "s")):
                 sel = [r for r in rows if r["input"] == kind]
@@ -648,22 +690,24 @@ def calibration_figures(rep, campaign):
                 ax.errorbar(x, y, yerr=[s if math.isfinite(s) else 0.0 for s in sd], fmt=marker, color=colour,
                             capsize=3, label=f"{kind} COR as input")
                 labels = [condition_label(number(r["impact_angle_deg"]), number(r["impact_velocity_m_s"])) for r in sel]
-                ax2.plot(range(len(sel)), [number(r["difference"]) for r in sel], marker, color=colour, label=kind)
+                ax2.plot(range(len(sel)), [number(r["difference"]) for r in sel], marker, color=colour)
                 ax2.set_xticks(range(len(sel)), labels, rotation=45, ha="right", rotation_mode="anchor")
             f = finite(allx)
             if f:
                 ax.plot([min(f), max(f)], [min(f), max(f)], color="grey", ls=":", label="calculated = input")
             ax.set_xlabel("input COR")
             ax.set_ylabel("calculated COR (mean ± sd)")
-            ax.legend()
             ax2.axhline(0.0, color="grey", lw=0.8)
             ax2.set_ylabel("calculated − input COR")
-            ax2.legend()
+            legend_row(legend_ax, [ax])
 
+        inputs = " and ".join(f"the {name} ({mark})" for kind, name, mark in (
+            ("kinematic", "measured kinematic COR", "circles"), ("calibrated", "calibrated COR", "squares"))
+            if any(r["input"] == kind for r in rows))
         rep.figure("fig15_input_vs_calculated", title15, "Left: the COR calculated from the simulations (mean ± sd "
-                   "over the repeats) against the input COR, with the measured kinematic COR (circles) and the "
-                   "calibrated COR (squares) as input; a COR that reproduces itself lies on the diagonal. Right: the "
-                   "difference calculated − input per impact condition, zero for a COR that reproduces itself.", draw)
+                   f"over the repeats) against the input COR, with {inputs} as input; a COR that reproduces itself "
+                   "lies on the diagonal. Right: the difference calculated − input per impact condition, zero for a "
+                   "COR that reproduces itself.", draw)
 
     title16 = "Fig. 16: energetic COR against impact angle and impact velocity"
     usable = [r for r in calibration if math.isfinite(number(r["calibrated_cor"]))]
@@ -680,10 +724,10 @@ def calibration_figures(rep, campaign):
             # The paper varies the angle at 0.9 m/s and the velocity at 60 deg: take the richest series of each.
             at_speed = max(speeds.items(), key=lambda kv: len(kv[1]))
             at_angle = max(angles.items(), key=lambda kv: len(kv[1]))
-            for i, (series, key, xlabel, fixed) in enumerate((
-                    (at_speed[1], "impact_angle_deg", "impact angle (deg)", f"at {at_speed[0]:g} m/s"),
-                    (at_angle[1], "impact_velocity_m_s", "impact velocity (m/s)", f"at {at_angle[0]:g} deg"))):
-                ax = fig.add_subplot(1, 2, i + 1)
+            legend_ax, axes = panels(fig, 1, 2)
+            for ax, (series, key, xlabel, fixed) in zip(axes, (
+                    (at_speed[1], "impact_angle_deg", "impact angle (°)", f"at {at_speed[0]:g} m/s"),
+                    (at_angle[1], "impact_velocity_m_s", "impact velocity (m/s)", f"at {at_angle[0]:g}°"))):
                 series = sorted(series, key=lambda r: number(r[key]))
                 x = [number(r[key]) for r in series]
                 # The measured method reports the energetic COR of the calibrated collision beside the input COR.
@@ -708,7 +752,7 @@ def calibration_figures(rep, campaign):
                 ax.set_xlabel(xlabel)
                 ax.set_ylabel("coefficient of restitution")
                 ax.set_title(fixed)
-            ax.legend()
+            legend_row(legend_ax, axes, ncols=3)
 
         measured = all(math.isfinite(number(r.get("energetic_cor"))) for r in usable)
         shown = ("the energetic COR of the calibrated collision (mean ± sd) and the calibrated input COR" if measured
@@ -735,8 +779,8 @@ def trends_text(rep, rows, campaign):
         return
     by_speed = max({c[1] for c in rebound}, key=lambda v: sum(1 for c in rebound if c[1] == v))
     by_angle = max({c[0] for c in rebound}, key=lambda a: sum(1 for c in rebound if c[0] == a))
-    series = [("angle", sorted(c for c in rebound if c[1] == by_speed), f"at {by_speed:g} m/s", lambda c: f"{c[0]:g} deg"),
-              ("speed", sorted(c for c in rebound if c[0] == by_angle), f"at {by_angle:g} deg", lambda c: f"{c[1]:g} m/s")]
+    series = [("angle", sorted(c for c in rebound if c[1] == by_speed), f"at {by_speed:g} m/s", lambda c: f"{c[0]:g}°"),
+              ("speed", sorted(c for c in rebound if c[0] == by_angle), f"at {by_angle:g}°", lambda c: f"{c[1]:g} m/s")]
     for name, cs, where, label in series:
         e = ", ".join(f"{label(c)}: {fmt(energetic.get(c, math.nan), 3)}" for c in cs)
         q = ", ".join(f"{label(c)}: {fmt(sum(rebound[c]) / len(rebound[c]), 3)}" for c in cs)
@@ -763,7 +807,7 @@ def measured_figures(rep, campaign):
         sel = [r for r in rows if r["grain"] == grain]
 
         def draw(fig, sel=sel):
-            axes = fig.subplots(2, 2, sharex=True).flat
+            legend_ax, axes = panels(fig, 2, 2, sharex=True)
             for ax, (q, label, unit) in zip(axes, QUANTITIES):
                 qs = [r for r in sel if r["quantity"] == q]
                 x = list(range(len(qs)))
@@ -777,7 +821,7 @@ def measured_figures(rep, campaign):
                 ax.set_xticks(x, [short_condition(number(r["impact_angle_deg"]), number(r["impact_velocity_m_s"]))
                                   for r in qs], rotation=90)
                 ax.set_ylabel(f"|{label}| ({unit})")
-            axes[1].legend()
+            legend_row(legend_ax, axes)
             fig.supxlabel("impact condition: angle (°) / velocity (m/s)", fontsize=9)
 
         rep.figure(f"fig{12 + int(grain)}_measured_grain{grain}",
@@ -824,8 +868,8 @@ def verification_figures(rep, manifest):
         sel = [r for r in rows if number(r["impact_angle_deg"]) == angle and number(r["impact_velocity_m_s"]) == speed]
 
         def draw(fig, sel=sel):
-            for i, (q, label, unit) in enumerate(QUANTITIES):
-                ax = fig.add_subplot(2, 2, i + 1)
+            legend_ax, axes = panels(fig, 2, 2)
+            for ax, (q, label, unit) in zip(axes, QUANTITIES):
                 qs = [r for r in sel if r["quantity"] == q]
                 grains = [r["grain"] for r in qs]
                 for j, (side, colour) in enumerate((("sim", "tab:blue"), ("exp", "tab:orange"))):
@@ -837,7 +881,7 @@ def verification_figures(rep, manifest):
                 ax.set_xticks(range(len(qs)), [f"grain {g}" for g in grains])
                 ax.axhline(0.0, color="grey", lw=0.8)
                 ax.set_ylabel(f"{label} ({unit})")
-            ax.legend()
+            legend_row(legend_ax, axes)
 
         rep.figure(f"fig13_verification_{condition_slug(angle, speed)}", f"{title} ({condition_label(angle, speed)})",
                    "Velocity components VX, VY, VZ and angular velocity ωY of each grain after the collision: "

@@ -64,11 +64,11 @@ std::string shell_quote(const std::string& s) {
   return out + "'";
 }
 
-// "60deg_0.9ms" -> "60 deg, 0.9 m/s"; other folder names are their own label.
+// "60deg_0.9ms" -> "60°, 0.9 m/s"; other folder names are their own label.
 std::string collision_label(const std::string& name) {
   static const std::regex pattern(R"(^([0-9.]+)deg_([0-9.]+)ms$)");
   std::smatch m;
-  if (std::regex_match(name, m, pattern)) return fmt::format("{} deg, {} m/s", m[1].str(), m[2].str());
+  if (std::regex_match(name, m, pattern)) return fmt::format("{}°, {} m/s", m[1].str(), m[2].str());
   return name;
 }
 
