@@ -8,6 +8,7 @@ import html
 import json
 import math
 import sys
+import textwrap
 from pathlib import Path
 
 try:
@@ -254,9 +255,14 @@ def is_round_off(top, scale):
     return scale > 0 and top <= ROUND_OFF * scale
 
 
-def panel_note(ax, text):
-    ax.text(0.5, 0.5, text, transform=ax.transAxes, ha="center", va="center", wrap=True, fontsize=9,
-            bbox={"boxstyle": "round", "facecolor": "white", "edgecolor": "grey", "alpha": 0.9})
+def panel_note(ax, text, size=9):
+    """text in a box across the middle of ax, wrapped to the panel's width and left out of the layout
+    (a long line would otherwise squeeze the axes)."""
+    width_in = ax.get_subplotspec().get_position(ax.figure).width * WIDTH_IN
+    chars = max(20, int(0.8 * width_in * 72 / (0.6 * size)))
+    note = ax.text(0.5, 0.5, textwrap.fill(text, chars), transform=ax.transAxes, ha="center", va="center",
+                   fontsize=size, bbox={"boxstyle": "round", "facecolor": "white", "edgecolor": "grey", "alpha": 0.9})
+    note.set_in_layout(False)
 
 
 def panels(fig, nrows=1, ncols=1, sharex=False):
@@ -293,8 +299,9 @@ def coincidence_note(a, b, unit, reason):
     span = max(max(abs(x), abs(y)) for x, y in pairs)
     if span == 0 or gap > COINCIDE * span:
         return None
-    return (f"The two grains' curves coincide, grain 2's dashed line on grain 1's wide one: they differ by at most "
-            f"{gap:.2g} {unit}, {plain(100 * gap / span, '.2g')} % of the largest value{reason}.")
+    apart = "are equal at every sample" if gap == 0 else (
+        f"differ by at most {gap:.2g} {unit}, {plain(100 * gap / span, '.2g')} % of the largest value")
+    return f"The two grains' curves coincide, grain 2's dashed line on grain 1's wide one: they {apart}{reason}."
 
 
 class Collision:
@@ -450,8 +457,9 @@ def collision_figures(rep, collisions, example_name):
         return ft_noise
 
     rep.figure(titles[0][0], titles[0][1], "Forces on grain 1 from grain 2 against the time from first contact: "
-               "normal force (top) and tangential (friction) force (bottom), as magnitude and as its components in "
-               "the space frame. Shaded: compression (red) and restitution (green).", forces)
+               "normal force (top) and tangential (friction) force (bottom" +
+               ("" if ft_noise else ", as magnitude and as its components in the space frame") +
+               "). Shaded: compression (red) and restitution (green).", forces)
 
     def normal_velocity(fig):
         ax = fig.add_subplot(1, 1, 1)
@@ -495,10 +503,13 @@ def collision_figures(rep, collisions, example_name):
         legend_row(legend_ax, [ax, ax2])
         return None
 
-    rep.figure(titles[2][0], titles[2][1], "Slip angle (left axis), the direction of the sliding velocity at the "
-               "contact measured from its initial direction (below 90° the contact slides forward, above 90° in "
-               "reverse; undefined while it sticks), and sliding speed |v_s| (right axis, dashed) against the time "
-               "from first contact.", sliding)
+    rep.figure(titles[2][0], titles[2][1], "Sliding speed at the contact against the time from first contact." if vs_noise
+               else "Slip angle (left axis), the direction of the sliding velocity at the contact measured from its "
+               "initial direction (below 90° the contact slides forward, above 90° in reverse; undefined while it "
+               "sticks), and sliding speed |v_s| (right axis, dashed) against the time from first contact.", sliding)
+
+    trans_scale = max(finite([(a + b) * 1e6 for a, b in zip(example.col("ke_trans1"), example.col("ke_trans2"))]),
+                      default=0.0)
 
     def energy(key, ylabel):
         def draw(fig):
@@ -513,6 +524,17 @@ def collision_figures(rep, collisions, example_name):
             ax.set_xlabel(xlabel)
             ax.set_ylabel(ylabel)
             ax.legend(loc="best")
+            top = max(finite([abs(v) for v in total]), default=0.0)
+            if key == "ke_rot" and is_round_off(top, trans_scale):
+                # Spin that is round-off next to the translational energy: drawn on that scale, and said so.
+                size = "zero throughout" if top == 0 else (
+                    f"below {top:.1e} µJ, {top / trans_scale:.0e} of the translational energy ({trans_scale:.3g} µJ): "
+                    "round-off")
+                note = (f"The rotational energy of both grains is {size}, so it is drawn on the scale of the "
+                        "translational energy; the grains do not spin.")
+                ax.set_ylim(-0.05 * trans_scale, trans_scale)
+                panel_note(ax, note)
+                return note
             return coincidence_note(*per_grain, "µJ", reasons[key])
         return draw
 
@@ -525,6 +547,9 @@ def collision_figures(rep, collisions, example_name):
         top = max((math.hypot(*a) for a in c1), default=math.nan)
         if not (math.isfinite(gap) and top > 0 and gap <= COINCIDE * top):
             return ""
+        if gap == 0:
+            return (f"; each {what} component of grain 2 equals grain 1's in magnitude: the two grains move as "
+                    "mirror images of each other (a mirror-symmetric collision)")
         return (f"; each {what} component of grain 2 matches grain 1's in magnitude to within "
                 f"{plain(100 * gap / top, '.2g')} % of the largest: the two grains move as mirror images of each "
                 "other (a nearly mirror-symmetric collision)")
@@ -592,6 +617,7 @@ def force_curves(rep, collisions):
                 if key == "fn" or c not in noise:
                     ax.plot(c.t_us(), c.col(key), ls=styles[j // 10 % len(styles)], label=c.label)
             if key == "ft" and len(noise) == len(collisions):
+                ax.set_xlim(axes[0].get_xlim())
                 ax.set_ylim(0, max(c.peak("fn") for c in collisions))
                 panel_note(ax, note)
             ax.set_xlabel(XLABEL_TIME)

@@ -433,6 +433,60 @@ void expect_referee_text(const std::string& md, const std::string& page) {
   EXPECT_NE(page.find("<code>"), std::string::npos);
 }
 
+// Each figure of a report folder as SVG (text of 8 pt or more) and PNG: 800 x 500 px with something drawn
+// and nothing cut off at the edge, and its 300 dpi print copy 2400 x 1500 px.
+void expect_print_ready_figures(const std::string& py, const fs::path& out, const std::vector<std::string>& figures) {
+  std::string pngs, prints;
+  for (const std::string& f : figures) {
+    SCOPED_TRACE(f);
+    const fs::path png = out / "figures" / (f + ".png");
+    const fs::path svg = out / "figures" / (f + ".svg");
+    ASSERT_TRUE(fs::is_regular_file(png));
+    ASSERT_TRUE(fs::is_regular_file(svg));
+    const std::string s = slurp(svg);
+    EXPECT_EQ(s.rfind("<?xml", 0), 0u);
+    EXPECT_NE(s.find("<svg"), std::string::npos);
+    expect_readable_svg_text(s);
+    pngs += " " + quoted(png);
+    prints += " " + quoted(out / "figures" / "print" / (f + ".png"));
+  }
+  const auto check = write(out, "check_png.py", kPngCheck);
+  const CommandResult c = run_shell(py + " " + quoted(check) + pngs);
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  std::istringstream lines(c.out);
+  std::size_t checked = 0;
+  for (std::string path; lines >> path;) {
+    SCOPED_TRACE(path);
+    int w = 0, h = 0;
+    std::size_t colours = 0, edge_ink = 0;
+    lines >> w >> h >> colours >> edge_ink;
+    EXPECT_EQ(w, 800);
+    EXPECT_EQ(h, 500);
+    EXPECT_GT(colours, 20u);  // axes, text, several lines: far from a blank or single-colour image
+    EXPECT_EQ(edge_ink, 0u);  // nothing cut off at the canvas edge
+    ++checked;
+  }
+  EXPECT_EQ(checked, figures.size());
+  const CommandResult p = run_shell(py + " " + quoted(check) + " --size-only" + prints);
+  ASSERT_EQ(p.exit_code, 0) << p.err;
+  std::istringstream sizes(p.out);
+  checked = 0;
+  for (std::string path; sizes >> path;) {
+    int w = 0, h = 0;
+    sizes >> w >> h;
+    EXPECT_EQ(w, 2400) << path;
+    EXPECT_EQ(h, 1500) << path;
+    ++checked;
+  }
+  EXPECT_EQ(checked, figures.size());
+}
+
+// The caption line of a figure in report.md ("*Fig. 7: ...* caption"), empty if there is none.
+std::string caption(const std::string& md, const std::string& fig) {
+  const std::size_t at = md.find("*" + fig);
+  return at == std::string::npos ? std::string() : md.substr(at, md.find('\n', at) - at);
+}
+
 TEST(CliReport, WritesEveryFigureOfASmallCampaign) {
   const std::string py = report_python();
   ASSERT_FALSE(py.empty()) << "no python3 with matplotlib (scripts/install-deps.sh installs python3-matplotlib)";
@@ -455,61 +509,17 @@ TEST(CliReport, WritesEveryFigureOfASmallCampaign) {
       "fig09_rotational_energy", "fig10_velocities", "fig11_fit_60deg_0p9ms", "fig11_fit_50deg_0p9ms",
       "fig11_fit_60deg_1p3ms", "fig13_verification_60deg_0p9ms", "fig15_input_vs_calculated",
       "fig16_cor_vs_condition", "fig17_force_curves"};
-  std::string pngs, prints;
   for (const std::string& f : figures) {
-    SCOPED_TRACE(f);
-    const fs::path png = out / "figures" / (f + ".png");
-    const fs::path svg = out / "figures" / (f + ".svg");
-    ASSERT_TRUE(fs::is_regular_file(png));
-    ASSERT_TRUE(fs::is_regular_file(svg));
-    const std::string s = slurp(svg);
-    EXPECT_EQ(s.rfind("<?xml", 0), 0u);
-    EXPECT_NE(s.find("<svg"), std::string::npos);
-    expect_readable_svg_text(s);
-    EXPECT_NE(md.find("figures/" + f + ".png"), std::string::npos);
-    EXPECT_NE(page.find("figures/" + f + ".svg"), std::string::npos);
-    pngs += " " + quoted(png);
-    prints += " " + quoted(out / "figures" / "print" / (f + ".png"));
+    EXPECT_NE(md.find("figures/" + f + ".png"), std::string::npos) << f;
+    EXPECT_NE(page.find("figures/" + f + ".svg"), std::string::npos) << f;
   }
   EXPECT_NE(md.find("None: every figure was drawn."), std::string::npos);
-  const auto check = write(dir, "check_png.py", kPngCheck);
-  const CommandResult c = run_shell(py + " " + quoted(check) + pngs);
-  ASSERT_EQ(c.exit_code, 0) << c.err;
-  std::istringstream lines(c.out);
-  std::size_t checked = 0;
-  for (std::string path; lines >> path;) {
-    SCOPED_TRACE(path);
-    int w = 0, h = 0;
-    std::size_t colours = 0, edge_ink = 0;
-    lines >> w >> h >> colours >> edge_ink;
-    EXPECT_EQ(w, 800);
-    EXPECT_EQ(h, 500);
-    EXPECT_GT(colours, 20u);  // axes, text, several lines: far from a blank or single-colour image
-    EXPECT_EQ(edge_ink, 0u);  // nothing cut off at the canvas edge
-    ++checked;
-  }
-  EXPECT_EQ(checked, figures.size());
-  // The print copies: the same 8 x 5 in at 300 dpi.
-  const CommandResult p = run_shell(py + " " + quoted(check) + " --size-only" + prints);
-  ASSERT_EQ(p.exit_code, 0) << p.err;
-  std::istringstream sizes(p.out);
-  checked = 0;
-  for (std::string path; sizes >> path;) {
-    int w = 0, h = 0;
-    sizes >> w >> h;
-    EXPECT_EQ(w, 2400) << path;
-    EXPECT_EQ(h, 1500) << path;
-    ++checked;
-  }
-  EXPECT_EQ(checked, figures.size());
+  expect_print_ready_figures(py, out, figures);
   expect_referee_text(md, page);
   // The synthetic collisions are point-symmetric (equal grains, opposite velocities): the grains' energy
   // curves coincide and the captions say so; they slide, so no quantity is called round-off.
-  for (const char* fig : {"*Fig. 8: translational kinetic energy.*", "*Fig. 9: rotational kinetic energy.*"}) {
-    const std::size_t at = md.find(fig);
-    ASSERT_NE(at, std::string::npos) << fig;
-    EXPECT_NE(md.substr(at, md.find('\n', at) - at).find("curves coincide"), std::string::npos) << fig;
-  }
+  for (const char* fig : {"Fig. 8:", "Fig. 9:"})
+    EXPECT_NE(caption(md, fig).find("curves coincide"), std::string::npos) << caption(md, fig);
   for (const char* note : {"transmits no friction", "does not slide"}) EXPECT_EQ(md.find(note), std::string::npos) << note;
   // The figure data was prepared by cordem: the example's series and the verification table.
   EXPECT_TRUE(fs::is_regular_file(out / "data" / "collision_60deg_0.9ms.csv"));
@@ -526,15 +536,17 @@ TEST(CliReport, SaysSoWhenAQuantityIsRoundOff) {
   const CommandResult r = run_cordem("report " + quoted(dir) + " --python " + py);
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
   const std::string md = slurp(dir / "report" / "report.md");
-  const auto caption = [&](const std::string& fig) {
-    const std::size_t at = md.find("*" + fig);
-    return at == std::string::npos ? std::string() : md.substr(at, md.find('\n', at) - at);
-  };
-  EXPECT_NE(caption("Fig. 5:").find("so it is not drawn; the contact transmits no friction."), std::string::npos)
-      << caption("Fig. 5:");
-  EXPECT_NE(caption("Fig. 7:").find("the contact does not slide and the slip angle is undefined"), std::string::npos)
-      << caption("Fig. 7:");
-  EXPECT_NE(caption("Fig. 17:").find("Tangential force of every collision:"), std::string::npos) << caption("Fig. 17:");
+  EXPECT_NE(caption(md, "Fig. 5:").find("so it is not drawn; the contact transmits no friction."), std::string::npos)
+      << caption(md, "Fig. 5:");
+  EXPECT_NE(caption(md, "Fig. 7:").find("the contact does not slide and the slip angle is undefined"),
+            std::string::npos)
+      << caption(md, "Fig. 7:");
+  EXPECT_NE(caption(md, "Fig. 9:").find("the grains do not spin"), std::string::npos) << caption(md, "Fig. 9:");
+  EXPECT_NE(caption(md, "Fig. 17:").find("Tangential force of every collision:"), std::string::npos)
+      << caption(md, "Fig. 17:");
+  // The notes in the panels fit inside the figures.
+  expect_print_ready_figures(py, dir / "report",
+                             {"fig05_forces", "fig07_sliding", "fig09_rotational_energy", "fig17_force_curves"});
 }
 
 TEST(CliReport, ListsFiguresWithoutDataAsAbsent) {
