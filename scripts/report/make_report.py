@@ -16,6 +16,7 @@ try:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.text import Text
 except ImportError as error:  # the message names the Debian package, the usual fix
     sys.stderr.write(
         f"cordem report: this python3 cannot import matplotlib ({error}); install python3-matplotlib "
@@ -86,7 +87,7 @@ class Report:
     def __init__(self, out):
         self.out = Path(out)
         self.figdir = self.out / "figures"
-        self.figdir.mkdir(parents=True, exist_ok=True)
+        (self.figdir / "print").mkdir(parents=True, exist_ok=True)
         self.sections = []  # (title, [items]); item: ("figure", dict) | ("table", dict) | ("text", str)
 
     def section(self, title):
@@ -112,7 +113,6 @@ class Report:
             small = small_text(fig)
             if small:
                 raise RuntimeError(f"figure {name}: text below {MIN_FONT_PT} pt: {small}")
-            (self.figdir / "print").mkdir(exist_ok=True)
             fig.savefig(self.figdir / f"{name}.png", dpi=DPI, metadata={"Software": None})
             fig.savefig(self.figdir / "print" / f"{name}.png", dpi=PRINT_DPI, metadata={"Software": None})
             fig.savefig(self.figdir / f"{name}.svg", metadata={"Date": None})
@@ -223,8 +223,6 @@ def inline_html(text):
 
 def small_text(fig):
     """The drawn texts of fig set below MIN_FONT_PT, as 'text (size pt)'."""
-    from matplotlib.text import Text
-
     found = {f"{t.get_text()!r} ({t.get_fontsize():g} pt)" for t in fig.findobj(Text)
              if t.get_visible() and t.get_text().strip() and t.get_fontsize() < MIN_FONT_PT}
     return ", ".join(sorted(found))
@@ -641,7 +639,7 @@ def calibration_figures(rep, campaign):
     rep.section("Calibration")
     if calibration:
         rep.table(
-            ["angle (°)", "velocity (m/s)", "e_K", "status", "calibrated COR", "CI", "fit k2, k1, k0", "R^2"],
+            ["angle (°)", "velocity (m/s)", "e_K", "status", "calibrated COR", "CI", "fit k2, k1, k0", "R²"],
             [[r["impact_angle_deg"], r["impact_velocity_m_s"], r["kinematic_cor_mean"], r.get("status", ""),
               fmt(number(r["calibrated_cor"])),
               f"[{fmt(number(r.get('ci_low')))}, {fmt(number(r.get('ci_high')))}]",
@@ -811,7 +809,7 @@ def trends_text(rep, rows, campaign):
         e = ", ".join(f"{label(c)}: {fmt(energetic.get(c, math.nan), 3)}" for c in cs)
         q = ", ".join(f"{label(c)}: {fmt(sum(rebound[c]) / len(rebound[c]), 3)}" for c in cs)
         rep.text(f"Over {name} ({where}): energetic COR of the calibrated collisions {e}. The measured rebound "
-                 f"|VX| / (V cos theta), mean of both grains: {q}. The paper finds the energetic COR rising with the "
+                 f"|VX| / (V cos θ), mean of both grains: {q}. The paper finds the energetic COR rising with the "
                  "angle and falling with the speed; these measurements, whose spin follows VX, carry neither trend, "
                  "and a calibration that reproduces them cannot show one.")
 
