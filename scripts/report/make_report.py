@@ -253,6 +253,13 @@ def is_round_off(top, scale):
     return scale > 0 and top <= ROUND_OFF * scale
 
 
+def round_off_size(top, scale, unit, scale_name):
+    """How small a round-off quantity of largest magnitude top is, for a caption."""
+    if top == 0:
+        return "zero throughout"
+    return f"below {top:.1e} {unit}, {top / scale:.0e} of {scale_name} ({scale:.3g} {unit}): round-off"
+
+
 def panel_note(ax, text, size=9):
     """text in a box across the middle of ax, wrapped to the panel's width and left out of the layout
     (a long line would otherwise squeeze the axes)."""
@@ -340,9 +347,7 @@ class Collision:
         top = self.peak(key)
         if not is_round_off(top, scale):
             return None
-        size = "is zero throughout" if top == 0 else (
-            f"stays below {top:.1e} {unit}, {top / scale:.0e} of {scale_name} ({scale:.3g} {unit}): round-off")
-        return f"{what[0].upper()}{what[1:]} {size}, so {shown}; {meaning}."
+        return f"{what[0].upper()}{what[1:]} is {round_off_size(top, scale, unit, scale_name)}, so {shown}; {meaning}."
 
     def shade(self, ax):
         """Compression and restitution as background bands (METHOD.md §3)."""
@@ -525,9 +530,7 @@ def collision_figures(rep, collisions, example_name):
             top = max(finite([abs(v) for v in total]), default=0.0)
             if key == "ke_rot" and is_round_off(top, trans_scale):
                 # Spin that is round-off next to the translational energy: drawn on that scale, and said so.
-                size = "zero throughout" if top == 0 else (
-                    f"below {top:.1e} µJ, {top / trans_scale:.0e} of the translational energy ({trans_scale:.3g} µJ): "
-                    "round-off")
+                size = round_off_size(top, trans_scale, "µJ", "the translational energy")
                 note = (f"The rotational energy of both grains is {size}, so it is drawn on the scale of the "
                         "translational energy; the grains do not spin.")
                 ax.set_ylim(-0.05 * trans_scale, trans_scale)
