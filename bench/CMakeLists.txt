@@ -1,3 +1,6 @@
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/kernels/CMakeLists.txt)
   add_subdirectory(kernels)
 endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/vision/CMakeLists.txt)
+  add_subdirectory(vision)
+endif()

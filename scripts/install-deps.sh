@@ -6,6 +6,7 @@ packages=(
   libeigen3-dev libtomlplusplus-dev nlohmann-json3-dev libcli11-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev libomp-dev
   libopenmpi-dev openmpi-bin
+  libopencv-dev
   clang-14 libclang-rt-14-dev llvm-14
   python3 python3-numpy python3-matplotlib
 )

@@ -40,7 +40,7 @@ bool same_condition(const ImpactCondition& a, const ImpactCondition& b) {
   return close(a.impact_angle_deg, b.impact_angle_deg) && close(a.impact_velocity_m_s, b.impact_velocity_m_s);
 }
 
-VelocitySamples parse_velocity_samples(const LabCsv& csv, std::string_view prefix) {
+VelocitySamples parse_velocity_samples(const LabCsv& csv, std::string_view prefix, bool allow_not_measured) {
   const io::CsvTable& t = csv.table;
   const std::size_t angle_col = csv.require("impact_angle_deg");
   const std::size_t speed_col = csv.require("impact_velocity_m_s");
@@ -61,7 +61,10 @@ VelocitySamples parse_velocity_samples(const LabCsv& csv, std::string_view prefi
     s.condition.impact_angle_deg = t.number(row, angle_col);
     s.condition.impact_velocity_m_s = t.number(row, speed_col);
     s.grain = parse_grain_id(csv, row, grain_col);
-    for (std::size_t k = 0; k < kLabQuantityCount; ++k) s.values[k] = t.number(row, q_col[k]);
+    for (std::size_t k = 0; k < kLabQuantityCount; ++k)
+      s.values[k] = allow_not_measured && io::trim(t.cell(row, q_col[k])).empty()
+                        ? std::numeric_limits<double>::quiet_NaN()
+                        : t.number(row, q_col[k]);
     if (t_ref_col) {
       s.t_ref = t.number(row, *t_ref_col);
       if (s.t_ref < 0.0)
@@ -118,7 +121,7 @@ VerifyTable compare_with_experiment(const VelocitySamples& simulation, const Vel
     std::vector<double> v;
     double total = 0.0;
     for (const VelocitySample& s : samples.rows) {
-      if (s.grain != grain || !same_condition(s.condition, c)) continue;
+      if (s.grain != grain || !same_condition(s.condition, c) || std::isnan(s.values[k])) continue;
       const double d = k == kVz ? g * s.t_ref : 0.0;
       v.push_back(s.values[k] + d);
       total += d;

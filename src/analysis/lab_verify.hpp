@@ -40,7 +40,9 @@ struct VelocitySamples {
 
 /// Rows with impact_angle_deg, impact_velocity_m_s, grain and the columns prefix + vx|vy|vz|wy
 /// (repeat optional); prefix "" reads Eq. 37-40 values, "fit_" the least-squares ones of velocities.csv.
-VelocitySamples parse_velocity_samples(const LabCsv& csv, std::string_view prefix);
+/// With allow_not_measured an empty cell is a quantity not measured (NaN, left out of the statistics):
+/// a one-camera experiment has no VY. A simulation measures everything, so there it is an error.
+VelocitySamples parse_velocity_samples(const LabCsv& csv, std::string_view prefix, bool allow_not_measured = false);
 
 /// DIR/verification.csv; throws InputError naming that file when it does not exist.
 VelocitySamples read_simulation_samples(const std::filesystem::path& dir);

@@ -19,6 +19,8 @@ namespace cordem::analysis {
 
 namespace {
 
+constexpr double kNotMeasured = std::numeric_limits<double>::quiet_NaN();
+
 struct ColumnMatch {
   std::size_t index = 0;
   std::string name;  // as written in the header
@@ -188,7 +190,8 @@ TrackSet parse_tracks(const LabCsv& csv, const TrackOptions& options) {
   const std::size_t repeat_col = csv.require("repeat");
   const std::size_t grain_col = csv.require("grain");
   const ColumnMatch x_col = require_column(csv, {"x"}, {"mm", "m"});
-  const ColumnMatch y_col = require_column(csv, {"y"}, {"mm", "m"});
+  // Y needs a second camera; without one the file has no y column and VY is not measured (never 0).
+  const std::optional<ColumnMatch> y_col = match_column(csv, {"y"}, {"mm", "m"});
   const ColumnMatch z_col = require_column(csv, {"z"}, {"mm", "m"});
   const ColumnMatch angle_col = require_column(csv, {"angle", "alpha"}, {"deg", "rad"});
   const std::optional<ColumnMatch> time_col = match_column(csv, {"t", "time"}, {"s", "ms"});
@@ -200,7 +203,9 @@ TrackSet parse_tracks(const LabCsv& csv, const TrackOptions& options) {
 
   // Length: every position column must agree with the file-level declarations and the flag.
   std::vector<UnitSource> length_sources;
-  for (const ColumnMatch* m : {&x_col, &y_col, &z_col}) add_column_unit(length_sources, csv, *m);
+  for (const ColumnMatch* m : {&x_col, &z_col}) add_column_unit(length_sources, csv, *m);
+  if (y_col) add_column_unit(length_sources, csv, *y_col);
+  out.y_measured = y_col.has_value();
   preamble_source("length", length_sources);
   add_flag_unit(length_sources, options.length_unit, "--length-unit");
   out.units.length = resolve_unit(csv, "length", length_sources, {"mm", "m"}, x_col.name,
@@ -284,9 +289,6 @@ TrackSet parse_tracks(const LabCsv& csv, const TrackOptions& options) {
     TrackFrame f;
     f.line = line;
     f.t = table.number(row, t_index) * t_scale;
-    f.position = Vec3(table.number(row, x_col.index), table.number(row, y_col.index), table.number(row, z_col.index)) *
-                 l_scale;
-    f.angle = table.number(row, angle_col.index) * a_scale;
     if (phase_col) {
       const std::string phase = to_lower(table.cell(row, *phase_col));
       if (phase != "before" && phase != "contact" && phase != "after")
@@ -294,6 +296,16 @@ TrackSet parse_tracks(const LabCsv& csv, const TrackOptions& options) {
                          fmt::format("unknown phase '{}' (before, contact or after)", table.cell(row, *phase_col)));
       f.after_separation = phase == "after";
     }
+    // A frame before separation may leave the pose empty (the grains merge into one silhouette): its
+    // time still places the separation instant, and no velocity uses it.
+    auto pose_value = [&](std::size_t col) {
+      if (!f.after_separation && io::trim(table.cell(row, col)).empty()) return kNotMeasured;
+      return table.number(row, col);
+    };
+    f.position = Vec3(pose_value(x_col.index), y_col ? pose_value(y_col->index) : kNotMeasured,
+                      pose_value(z_col.index)) *
+                 l_scale;
+    f.angle = pose_value(angle_col.index) * a_scale;
     auto [it, inserted] = index_of.try_emplace({repeat, grain}, out.tracks.size());
     if (inserted) out.tracks.push_back(GrainTrack{repeat, grain, {}});
     GrainTrack& track = out.tracks[it->second];
@@ -318,14 +330,20 @@ TrackSet parse_tracks(const LabCsv& csv, const TrackOptions& options) {
   // turning through the end of that range jumps by one period. Between two frames the grain turns by
   // less than half a period (|wY| dt < pi), so the jump that brings the step closest to zero is removed.
   const double period = options.angle_period_deg * kPi / 180.0;
+  // Frames without an angle (before separation) are stepped over.
   for (GrainTrack& track : out.tracks) {
-    double raw_prev = track.frames.front().angle;
-    for (std::size_t i = 1; i < track.frames.size(); ++i) {
-      const double raw = track.frames[i].angle;
-      double step = raw - raw_prev;
-      step -= period * std::round(step / period);
+    std::optional<double> raw_prev;
+    double unwrapped_prev = 0.0;
+    for (TrackFrame& f : track.frames) {
+      if (!std::isfinite(f.angle)) continue;
+      const double raw = f.angle;
+      if (raw_prev) {
+        double step = raw - *raw_prev;
+        step -= period * std::round(step / period);
+        f.angle = unwrapped_prev + step;
+      }
       raw_prev = raw;
-      track.frames[i].angle = track.frames[i - 1].angle + step;
+      unwrapped_prev = f.angle;
     }
   }
   return out;
@@ -504,6 +522,8 @@ nlohmann::json tracking_json(const TrackSet& tracks, const std::vector<RepeatVel
   if (tracks.units.time == "frame") j["input_units"]["frame_rate_hz"] = tracks.units.frame_rate_hz;
   j["gravity_m_s2"] = options.gravity_m_s2;
   j["units"] = {{"v", "m/s"}, {"wy", "rad/s"}, {"t", "s"}, {"rms_position", "m"}, {"rms_angle", "rad"}};
+  // One camera sees no Y: VY is null, said here so a reader does not take null for a failed fit.
+  if (!tracks.y_measured) j["not_measured"] = nlohmann::json::array({"vy"});
   for (const GrainVelocitySummary& g : summaries) {
     nlohmann::json gj;
     gj["repeats"] = g.two_frame[0].n;

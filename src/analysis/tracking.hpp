@@ -50,6 +50,7 @@ struct TrackUnits {
 /// One camera frame of one grain, in SI units, angle unwrapped.
 struct TrackFrame {
   double t = 0.0;
+  /// NaN where not measured: y without a side view; the whole pose in a frame before separation left empty.
   Vec3 position = Vec3::Zero();
   double angle = 0.0;  // rad, front view, unwrapped, signed per TrackOptions::angle_sign
   bool after_separation = true;
@@ -66,6 +67,8 @@ struct TrackSet {
   std::string source;
   TrackUnits units;
   std::string time_column = "t";   // as written in the header, for messages
+  /// False when the file has no y column (one camera): every Y is NaN and VY is reported as not measured.
+  bool y_measured = true;
   std::vector<GrainTrack> tracks;  // in order of first appearance in the file
 };
 

@@ -12,7 +12,7 @@ add_executable(cordem
 )
 target_link_libraries(cordem PRIVATE cordem_core CLI11::CLI11 fmt::fmt)
 target_link_libraries(cordem PRIVATE cordem_calibrate)
-target_link_libraries(cordem PRIVATE cordem_analysis)
+target_link_libraries(cordem PRIVATE cordem_analysis cordem_vision)
 target_link_libraries(cordem PRIVATE cordem_scene)
 target_link_libraries(cordem PRIVATE cordem_geometry cordem_io)
 cordem_set_warnings(cordem)

@@ -171,7 +171,7 @@ void run_report(const ReportArgs& a) {
     const fs::path sim_dir = a.simulation.empty() ? dir : fs::path(a.simulation);
     const analysis::VelocitySamples sim = analysis::read_simulation_samples(sim_dir);
     const analysis::VelocitySamples exp =
-        analysis::parse_velocity_samples(analysis::read_lab_csv(a.experiment), a.estimate == "fit" ? "fit_" : "");
+        analysis::parse_velocity_samples(analysis::read_lab_csv(a.experiment), a.estimate == "fit" ? "fit_" : "", true);
     const analysis::VerifyTable table = analysis::compare_with_experiment(sim, exp);
     const fs::path t = data / "verification_table.csv";
     write_file_atomic(t, analysis::verify_csv(table));

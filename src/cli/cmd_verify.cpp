@@ -26,7 +26,7 @@ void run_verify(const VerifyArgs& a) {
   const analysis::VelocitySamples sim = analysis::read_simulation_samples(a.simulation);
   // "fit" reads the least-squares columns that `cordem track` writes next to the Eq. 37-40 ones.
   const analysis::VelocitySamples exp =
-      analysis::parse_velocity_samples(analysis::read_lab_csv(a.experiment), a.estimate == "fit" ? "fit_" : "");
+      analysis::parse_velocity_samples(analysis::read_lab_csv(a.experiment), a.estimate == "fit" ? "fit_" : "", true);
   const analysis::VerifyTable table = analysis::compare_with_experiment(sim, exp, a.options);
   if (!a.out.empty()) {
     const std::filesystem::path dir(a.out);

@@ -46,3 +46,11 @@ else()
     LABELS cli)
   add_dependencies(cordem_cli_no_mpi_tests cordem)
 endif()
+# `cordem track --frames` on sequences the test renders (OpenCV, like the vision module).
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+cordem_test_binary(cordem_cli_track_images_tests
+  SOURCES track_images_test.cpp
+  DEPS cordem_core cordem_geometry nlohmann_json::nlohmann_json fmt::fmt opencv_core opencv_imgproc opencv_imgcodecs
+  LABELS cli)
+target_include_directories(cordem_cli_track_images_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+add_dependencies(cordem_cli_track_images_tests cordem)
