@@ -141,8 +141,62 @@ struct Segmentation {
   bool touching = false;
 };
 
+// The light around one silhouette, as a quadratic in x and y fitted by least squares to the pixels
+// of `base` in a margin around the window that no grain covers; returns the window's opacity
+// 1 - base / fit. A smooth light is then divided out without the bias of the first background (a
+// closing lifts it by the noise it maximises and sags it under the grains) and with the noise
+// averaged over thousands of pixels. Without enough clear pixels, the opacity as it was.
+cv::Mat local_opacity(const cv::Mat& base, const cv::Mat& opacity, const cv::Mat& covered, const cv::Rect& window,
+                      int margin) {
+  const cv::Rect fit_area =
+      cv::Rect(window.x - margin, window.y - margin, window.width + 2 * margin, window.height + 2 * margin) &
+      cv::Rect(0, 0, base.cols, base.rows);
+  const double xc = fit_area.x + 0.5 * fit_area.width;
+  const double yc = fit_area.y + 0.5 * fit_area.height;
+  const double scale = 0.5 * std::max(fit_area.width, fit_area.height);
+  auto basis = [&](int x, int y, std::array<double, 6>& f) {
+    const double u = (x - xc) / scale;
+    const double v = (y - yc) / scale;
+    f = {1.0, u, v, u * u, u * v, v * v};
+  };
+  cv::Matx<double, 6, 6> normal = cv::Matx<double, 6, 6>::zeros();
+  cv::Matx<double, 6, 1> rhs = cv::Matx<double, 6, 1>::zeros();
+  std::array<double, 6> f{};
+  int count = 0;
+  for (int y = fit_area.y; y < fit_area.y + fit_area.height; ++y) {
+    const auto* c = covered.ptr<unsigned char>(y);
+    const auto* b = base.ptr<float>(y);
+    for (int x = fit_area.x; x < fit_area.x + fit_area.width; ++x) {
+      if (c[x]) continue;
+      basis(x, y, f);
+      for (int i = 0; i < 6; ++i) {
+        rhs(i) += f[static_cast<std::size_t>(i)] * b[x];
+        for (int j = 0; j <= i; ++j) normal(i, j) += f[static_cast<std::size_t>(i)] * f[static_cast<std::size_t>(j)];
+      }
+      ++count;
+    }
+  }
+  cv::Mat out = opacity(window).clone();
+  if (count < 200) return out;
+  for (int i = 0; i < 6; ++i)
+    for (int j = i + 1; j < 6; ++j) normal(i, j) = normal(j, i);
+  cv::Matx<double, 6, 1> coef;
+  if (!cv::solve(normal, rhs, coef, cv::DECOMP_CHOLESKY)) return out;
+  for (int y = 0; y < window.height; ++y) {
+    const auto* b = base.ptr<float>(window.y + y) + window.x;
+    auto* o = out.ptr<float>(y);
+    for (int x = 0; x < window.width; ++x) {
+      basis(window.x + x, window.y + y, f);
+      double light = 0.0;
+      for (int i = 0; i < 6; ++i) light += coef(i) * f[static_cast<std::size_t>(i)];
+      if (light > 1e-6) o[x] = static_cast<float>(1.0 - b[x] / light);
+    }
+  }
+  return out;
+}
+
 Segmentation segment(const cv::Mat& frame, const cv::Mat& background, const cv::Rect& roi, const SegmentOptions& opt,
-                     double min_area_px, const fs::path& file) {
+                     double min_area_px, const fs::path& file, bool fit_raw_light) {
   const cv::Mat light = cv::max(background(roi), 1e-6);
   cv::Mat transmittance;
   cv::divide(frame(roi), light, transmittance);
@@ -179,6 +233,13 @@ Segmentation segment(const cv::Mat& frame, const cv::Mat& background, const cv::
 
   const int e = opt.edge_px;
   const cv::Mat ring = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * e + 1, 2 * e + 1));
+  // Pixels the light fit must not use: every silhouette (specks too) and a ring past its blurred edge.
+  cv::Mat covered;
+  if (!kept.empty())
+    cv::dilate(mask, covered, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * (e + 3) + 1, 2 * (e + 3) + 1)));
+  // The local background is only a mask maker: the light itself is fitted to the raw frame. A per-pixel
+  // background (median, file) keeps its fixed pattern; the fit then corrects its smooth drift.
+  const cv::Mat fit_base = fit_raw_light ? frame(roi) : transmittance;
   for (int label : kept) {
     Blob b;
     b.label = label;
@@ -198,12 +259,13 @@ Segmentation segment(const cv::Mat& frame, const cv::Mat& background, const cv::
       if (cv::countNonZero(region & theirs) > 0) s.touching = true;
       region.setTo(0, theirs);
     }
+    const cv::Mat weight = local_opacity(fit_base, opacity, covered, window, 2 * e + 12);
     double m00 = 0.0;
     double m10 = 0.0;
     double m01 = 0.0;
     for (int y = 0; y < window.height; ++y) {
       const auto* r = region.ptr<unsigned char>(y);
-      const auto* o = opacity.ptr<float>(window.y + y) + window.x;
+      const auto* o = weight.ptr<float>(y);
       for (int x = 0; x < window.width; ++x) {
         if (!r[x]) continue;
         m00 += o[x];
@@ -219,7 +281,7 @@ Segmentation segment(const cv::Mat& frame, const cv::Mat& background, const cv::
     double m02 = 0.0;
     for (int y = 0; y < window.height; ++y) {
       const auto* r = region.ptr<unsigned char>(y);
-      const auto* o = opacity.ptr<float>(window.y + y) + window.x;
+      const auto* o = weight.ptr<float>(y);
       for (int x = 0; x < window.width; ++x) {
         if (!r[x]) continue;
         const double dx = x - cx;
@@ -293,7 +355,7 @@ ViewFrames measure_view(const std::vector<fs::path>& files, const CameraView& vi
                        fmt::format("frame is {}x{} px but the first frame ({}) is {}x{}", frame.cols, frame.rows,
                                    files.front().filename().string(), first.cols, first.rows));
     const cv::Mat background = fixed_background.empty() ? local_background(frame, window_px) : fixed_background;
-    Segmentation s = segment(frame, background, roi, opt, min_area_px, file);
+    Segmentation s = segment(frame, background, roi, opt, min_area_px, file, fixed_background.empty());
     s.labels.release();
     out.frames.push_back(std::move(s));
   }
@@ -363,8 +425,8 @@ void write_overlay(const fs::path& file, const fs::path& out, const RepeatResult
   const cv::Rect roi = roi_rect(view, frame.cols, frame.rows, file);
   const int window_px = static_cast<int>(std::ceil(2.0 * opt.grain_length_mm / view.mm_per_px));
   const cv::Mat background = fixed_background.empty() ? local_background(frame, window_px) : fixed_background;
-  const Segmentation s =
-      segment(frame, background, roi, opt, opt.min_area_mm2 / (view.mm_per_px * view.mm_per_px), file);
+  const Segmentation s = segment(frame, background, roi, opt, opt.min_area_mm2 / (view.mm_per_px * view.mm_per_px),
+                                 file, fixed_background.empty());
   cv::Mat grey;
   cv::Mat normalised;
   cv::normalize(frame, normalised, 0, 255, cv::NORM_MINMAX);

@@ -133,7 +133,9 @@ TEST(GrainTracker, RecoversVelocitiesOfTheRenderedFlight) {
   for (std::size_t i = 0; i < r.images.frames.size(); ++i) {
     const auto scene = testing::scene_at(silhouette, flights, static_cast<double>(i) / kRate, false);
     const double gap = testing::silhouette_gap(scene[0], scene[1]);
-    if (gap <= 0.0) EXPECT_NE(r.images.frames[i].phase, "after") << "frame " << i << " gap " << gap << " mm";
+    if (gap <= 0.0) {
+      EXPECT_NE(r.images.frames[i].phase, "after") << "frame " << i << " gap " << gap << " mm";
+    }
     if (i == first_used) {
       EXPECT_GT(gap, 0.0);
       EXPECT_LT(gap, 3.0 * 4 * kMmPerPx);
@@ -168,7 +170,7 @@ TEST(GrainTracker, LongAxisTurnsThroughVertical) {
 TEST(GrainTracker, GrainLeavingTheFieldIsCutWhereItReachesTheEdge) {
   const fs::path dir = scratch("leaving");
   const std::vector<Flight> flights = {Flight{20.0, 0.0, 20.0, -0.1, 0.0, -0.3, 10.0, 0.2},
-                                       Flight{40.5, 0.0, 20.0, 1.5, 0.0, -0.3, -12.0, 0.1}};
+                                       Flight{36.0, 0.0, 20.0, 1.5, 0.0, -0.3, -12.0, 0.1}};
   Camera cam;
   testing::write_sequence(dir, cam, flights, kFrames, kRate, 9);
   const Velocities r = track(dir);
@@ -206,14 +208,15 @@ TEST(GrainTracker, GrainLeavingTheFieldIsCutWhereItReachesTheEdge) {
   }
 }
 
-// 16-bit TIFF frames and the per-pixel median background: grains that fly across the field.
+// 16-bit TIFF frames and the per-pixel median background, which needs grains that cross the field
+// (each pixel clear of them in most frames): 1 mm per frame, on rows of their own.
 TEST(GrainTracker, SixteenBitFramesWithMedianBackground) {
   const fs::path dir = scratch("tiff16");
-  const std::vector<Flight> flights = {Flight{8.0, 0.0, 25.0, 2.0, 0.0, -0.8, 15.0, 0.3},
-                                       Flight{44.0, 0.0, 14.0, -2.0, 0.0, 0.5, -15.0, -0.2}};
+  const std::vector<Flight> flights = {Flight{7.0, 0.0, 27.0, 4.0, 0.0, 0.1, 8.0, 0.1},
+                                       Flight{44.0, 0.0, 12.0, -4.0, 0.0, 0.2, -8.0, -0.1}};
   Camera cam;
   cam.sixteen_bit = true;
-  testing::write_sequence(dir, cam, flights, kFrames, kRate, 3, "tif");
+  testing::write_sequence(dir, cam, flights, 36, kRate, 3, "tif");
   TrackerOptions opt;
   opt.segment.background = "median";
   const Velocities r = track(dir, opt);
