@@ -45,7 +45,7 @@ bool holds_images(const fs::path& dir) {
 
 // The frame in [0, 1] floats whatever its depth, so 8-bit and 16-bit (also 12-bit in 16) sequences
 // go through one path; only ratios of intensities are used later.
-cv::Mat read_frame(const fs::path& file) {
+void read_frame(const fs::path& file, cv::Mat& out) {
   cv::Mat raw;
   try {
     raw = cv::imread(file.string(), cv::IMREAD_GRAYSCALE | cv::IMREAD_ANYDEPTH);
@@ -61,10 +61,33 @@ cv::Mat read_frame(const fs::path& file) {
     scale = 1.0 / 65535.0;
   else
     throw InputError(file.string(), 0, "", "pixels must be 8 or 16 bit integers");
-  cv::Mat out;
   raw.convertTo(out, CV_32F, scale);
+}
+
+cv::Mat read_frame(const fs::path& file) {
+  cv::Mat out;
+  read_frame(file, out);
   return out;
 }
+
+// Full-frame buffers reused from frame to frame: allocating them anew costs more in page faults than
+// the image operations themselves.
+struct Workspace {
+  cv::Mat frame;
+  cv::Mat small;
+  cv::Mat closed;
+  cv::Mat background;
+  cv::Mat light;
+  cv::Mat transmittance;
+  cv::Mat opacity;
+  cv::Mat o8;
+  cv::Mat otsu;
+  cv::Mat mask;
+  cv::Mat labels;
+  cv::Mat stats;
+  cv::Mat centroids;
+  cv::Mat covered;
+};
 
 cv::Rect roi_rect(const CameraView& view, int width, int height, const fs::path& first) {
   if (!view.roi) return {0, 0, width, height};
@@ -107,17 +130,13 @@ cv::Mat median_background(const std::vector<fs::path>& frames, const cv::Size& s
 // than two grains side by side leaves a smooth back light as it is (linear and concave profiles
 // exactly) and removes anything narrower than the window. Done at a reduced scale, where the window
 // is small and the noise averaged, then interpolated back.
-cv::Mat local_background(const cv::Mat& frame, int window_px) {
+void local_background(const cv::Mat& frame, int window_px, Workspace& ws) {
   const int factor = std::max(1, window_px / 24);
-  cv::Mat small;
-  cv::resize(frame, small, cv::Size(std::max(1, frame.cols / factor), std::max(1, frame.rows / factor)), 0, 0,
+  cv::resize(frame, ws.small, cv::Size(std::max(1, frame.cols / factor), std::max(1, frame.rows / factor)), 0, 0,
              cv::INTER_AREA);
   const int k = std::max(3, (window_px / factor) | 1);
-  cv::Mat closed;
-  cv::morphologyEx(small, closed, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(k, k)));
-  cv::Mat out;
-  cv::resize(closed, out, frame.size(), 0, 0, cv::INTER_LINEAR);
-  return out;
+  cv::morphologyEx(ws.small, ws.closed, cv::MORPH_CLOSE, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(k, k)));
+  cv::resize(ws.closed, ws.background, frame.size(), 0, 0, cv::INTER_LINEAR);
 }
 
 // Moments of one silhouette, in pixel coordinates of the whole frame.
@@ -195,30 +214,32 @@ cv::Mat local_opacity(const cv::Mat& base, const cv::Mat& opacity, const cv::Mat
   return out;
 }
 
-Segmentation segment(const cv::Mat& frame, const cv::Mat& background, const cv::Rect& roi, const SegmentOptions& opt,
-                     double min_area_px, const fs::path& file, bool fit_raw_light) {
-  const cv::Mat light = cv::max(background(roi), 1e-6);
-  cv::Mat transmittance;
-  cv::divide(frame(roi), light, transmittance);
-  cv::Mat opacity = 1.0 - transmittance;
+// Silhouettes of one frame; the frame is ws.frame, the background ws.background or `fixed`.
+Segmentation segment(Workspace& ws, const cv::Mat& fixed, const cv::Rect& roi, const SegmentOptions& opt,
+                     double min_area_px, const fs::path& file) {
+  const bool fit_raw_light = fixed.empty();
+  const cv::Mat& frame = ws.frame;
+  cv::max(fixed.empty() ? ws.background(roi) : fixed(roi), 1e-6, ws.light);
+  cv::divide(frame(roi), ws.light, ws.transmittance);
+  cv::subtract(1.0, ws.transmittance, ws.opacity);
+  const cv::Mat& transmittance = ws.transmittance;
+  const cv::Mat& opacity = ws.opacity;
+  cv::Mat& mask = ws.mask;
+  cv::Mat& stats = ws.stats;
 
   Segmentation s;
-  cv::Mat mask;
   if (opt.threshold) {
     s.threshold = *opt.threshold;
   } else {
-    cv::Mat o8;
-    opacity.convertTo(o8, CV_8U, 255.0);
-    cv::Mat unused;
-    const double otsu = cv::threshold(o8, unused, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU) / 255.0;
+    opacity.convertTo(ws.o8, CV_8U, 255.0);
+    const double otsu = cv::threshold(ws.o8, ws.otsu, 0, 255, cv::THRESH_BINARY | cv::THRESH_OTSU) / 255.0;
     // On a frame without grains Otsu splits the noise; a grain is far more opaque than that.
     s.threshold = std::clamp(otsu, 0.2, 0.8);
   }
   cv::compare(opacity, s.threshold, mask, cv::CMP_GT);
 
-  cv::Mat stats;
-  cv::Mat centroids;
-  const int n = cv::connectedComponentsWithStats(mask, s.labels, stats, centroids, 8, CV_32S);
+  const int n = cv::connectedComponentsWithStats(mask, ws.labels, stats, ws.centroids, 8, CV_32S);
+  s.labels = ws.labels;
   std::vector<int> kept;
   for (int i = 1; i < n; ++i)
     if (stats.at<int>(i, cv::CC_STAT_AREA) >= min_area_px) kept.push_back(i);
@@ -234,7 +255,7 @@ Segmentation segment(const cv::Mat& frame, const cv::Mat& background, const cv::
   const int e = opt.edge_px;
   const cv::Mat ring = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * e + 1, 2 * e + 1));
   // Pixels the light fit must not use: every silhouette (specks too) and a ring past its blurred edge.
-  cv::Mat covered;
+  cv::Mat& covered = ws.covered;
   if (!kept.empty())
     cv::dilate(mask, covered, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * (e + 3) + 1, 2 * (e + 3) + 1)));
   // The local background is only a mask maker: the light itself is fitted to the raw frame. A per-pixel
@@ -348,14 +369,18 @@ ViewFrames measure_view(const std::vector<fs::path>& files, const CameraView& vi
                        fmt::format("background is {}x{} px but the frames are {}x{}", fixed_background.cols,
                                    fixed_background.rows, first.cols, first.rows));
   }
+  Workspace ws;
   for (const fs::path& file : files) {
-    const cv::Mat frame = &file == &files.front() ? first : read_frame(file);
-    if (frame.size() != first.size())
+    if (&file == &files.front())
+      first.copyTo(ws.frame);
+    else
+      read_frame(file, ws.frame);
+    if (ws.frame.size() != first.size())
       throw InputError(file.string(), 0, "",
-                       fmt::format("frame is {}x{} px but the first frame ({}) is {}x{}", frame.cols, frame.rows,
+                       fmt::format("frame is {}x{} px but the first frame ({}) is {}x{}", ws.frame.cols, ws.frame.rows,
                                    files.front().filename().string(), first.cols, first.rows));
-    const cv::Mat background = fixed_background.empty() ? local_background(frame, window_px) : fixed_background;
-    Segmentation s = segment(frame, background, roi, opt, min_area_px, file, fixed_background.empty());
+    if (fixed_background.empty()) local_background(ws.frame, window_px, ws);
+    Segmentation s = segment(ws, fixed_background, roi, opt, min_area_px, file);
     s.labels.release();
     out.frames.push_back(std::move(s));
   }
@@ -421,12 +446,14 @@ std::string frame_range(const std::vector<fs::path>& files, const std::vector<st
 
 void write_overlay(const fs::path& file, const fs::path& out, const RepeatResult& r, std::size_t index,
                    const CameraView& view, const SegmentOptions& opt, const cv::Mat& fixed_background) {
-  const cv::Mat frame = read_frame(file);
+  Workspace ws;
+  read_frame(file, ws.frame);
+  const cv::Mat& frame = ws.frame;
   const cv::Rect roi = roi_rect(view, frame.cols, frame.rows, file);
   const int window_px = static_cast<int>(std::ceil(2.0 * opt.grain_length_mm / view.mm_per_px));
-  const cv::Mat background = fixed_background.empty() ? local_background(frame, window_px) : fixed_background;
-  const Segmentation s = segment(frame, background, roi, opt, opt.min_area_mm2 / (view.mm_per_px * view.mm_per_px),
-                                 file, fixed_background.empty());
+  if (fixed_background.empty()) local_background(frame, window_px, ws);
+  const Segmentation s =
+      segment(ws, fixed_background, roi, opt, opt.min_area_mm2 / (view.mm_per_px * view.mm_per_px), file);
   cv::Mat grey;
   cv::Mat normalised;
   cv::normalize(frame, normalised, 0, 255, cv::NORM_MINMAX);

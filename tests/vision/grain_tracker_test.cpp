@@ -246,6 +246,8 @@ TEST(GrainTracker, SideViewMeasuresVY) {
   for (const auto& v : r.v) {
     const Flight& f = flights[static_cast<std::size_t>(v.grain - 1)];
     expect_flight(v, f, 0.01, 0.02, "side");
+    std::printf("[accuracy] side grain %d: VY %+.3f %% (Eq. 37-40), %+.3f %% (fit)\n", v.grain,
+                100.0 * (v.two_frame[1] - f.vy) / std::fabs(f.vy), 100.0 * (v.fit[1].slope - f.vy) / std::fabs(f.vy));
     EXPECT_NEAR(v.two_frame[1], f.vy, 0.02 * std::fabs(f.vy)) << "grain " << v.grain;
     EXPECT_NEAR(v.fit[1].slope, f.vy, 0.02 * std::fabs(f.vy)) << "grain " << v.grain;
   }
