@@ -255,6 +255,36 @@ std::string error_of(const std::string& sim_csv, const std::string& exp_csv) {
   return "no error";
 }
 
+// A one-camera experiment leaves VY empty: not measured, so its VY rows compare nothing (n = 0), while
+// the other quantities are compared as usual. In a simulation an empty cell stays an error.
+TEST(Verify, EmptyExperimentCellsAreNotMeasured) {
+  std::string exp_csv = "impact_angle_deg,impact_velocity_m_s,repeat,grain,vx,vy,vz,wy\n";
+  int repeat = 0;
+  for (const Repeat& r : kExperiment[0].repeats)
+    exp_csv += fmt::format("60,0.9,{},1,{},,{},{}\n", ++repeat, r[0], r[2], r[3]);
+  const auto sim = parse_velocity_samples(parse_lab_csv(samples_csv(kSimulation), "sim/verification.csv"), "");
+  const auto exp = parse_velocity_samples(parse_lab_csv(exp_csv, "exp.csv"), "", true);
+  const VerifyTable table = compare_with_experiment(sim, exp);
+  ASSERT_EQ(table.rows.size(), 4u);
+  for (const VerifyRow& r : table.rows) {
+    if (r.quantity == LabQuantity::vy) {
+      EXPECT_EQ(r.experiment.n, 0u);
+      EXPECT_TRUE(std::isnan(r.difference));
+      EXPECT_FALSE(r.inside_2sd.has_value());
+      EXPECT_FALSE(r.welch.has_value());
+    } else {
+      EXPECT_EQ(r.experiment.n, 5u);
+      EXPECT_NEAR(r.experiment.mean, naive_mean(column(kExperiment, 60, 1, static_cast<std::size_t>(r.quantity))), 1e-12);
+    }
+  }
+  try {
+    parse_velocity_samples(parse_lab_csv(exp_csv, "sim/verification.csv"), "");
+    FAIL() << "an empty simulated value must be rejected";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "sim/verification.csv:2: vy: empty value");
+  }
+}
+
 TEST(VerifyInput, ConditionMissingFromTheSimulationIsRejected) {
   std::vector<Group> exp = kExperiment;
   exp.push_back({45, 0.9, 1, {{0.1, 0, 0, 0}, {0.2, 0, 0, 0}}});

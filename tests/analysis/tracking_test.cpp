@@ -6,6 +6,7 @@
 #include "core/error.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <random>
@@ -343,9 +344,47 @@ TEST(TrackingInput, MissingUnitsAreRejected) {
             "bad.csv:1: --length-unit: length unit 'm' from --length-unit disagrees with 'mm' from the '# units:' line");
 }
 
+// One camera sees no Y: a file without a y column gives VY as not measured (NaN, JSON null), never 0,
+// and everything else as with a y column.
+TEST(Tracking, WithoutAYColumnVYIsNotMeasured) {
+  const std::string rows = "1,1,0,0,0,0\n1,1,0.001,0.3,-0.5,1\n1,1,0.002,0.6,-1.0,2\n";
+  const TrackSet set = parse_tracks(parse_lab_csv(std::string(kUnits) + "repeat,grain,t,x,z,angle\n" + rows, "one.csv"), {});
+  EXPECT_FALSE(set.y_measured);
+  const auto v = track_velocities(set, {});
+  ASSERT_EQ(v.size(), 1u);
+  EXPECT_NEAR(v[0].two_frame[0], 0.3, 1e-12);  // 0.6 mm in 2 ms
+  EXPECT_NEAR(v[0].fit[0].slope, 0.3, 1e-12);
+  EXPECT_TRUE(std::isnan(v[0].two_frame[1]));
+  EXPECT_TRUE(std::isnan(v[0].fit[1].slope));
+  const nlohmann::json j = tracking_json(set, v, summarize_velocities(v), {});
+  EXPECT_TRUE(j["grain1"]["v"]["mean"][1].is_null());
+  EXPECT_TRUE(j["grain1"]["fit"]["v"]["mean"][1].is_null());
+  EXPECT_EQ(j["not_measured"], nlohmann::json::array({"vy"}));
+  const TrackSet with_y = parse_tracks(parse_lab_csv(std::string(kUnits) + "repeat,grain,t,x,y,z,angle\n1,1,0,0,0,0,0\n"
+                                                     "1,1,0.001,0.3,0,-0.5,1\n", "two.csv"), {});
+  EXPECT_TRUE(with_y.y_measured);
+  EXPECT_FALSE(tracking_json(with_y, track_velocities(with_y, {}), {}, {}).contains("not_measured"));
+}
+
+// Before separation a row may leave the pose empty (the grains seen as one); its time still places
+// the separation instant, the angle unwraps across it, and after separation a pose is required.
+TEST(Tracking, RowsBeforeSeparationMayLeaveThePoseEmpty) {
+  const std::string head = std::string(kUnits) + "repeat,grain,t,x,z,angle,phase\n";
+  const TrackSet set = parse_tracks(parse_lab_csv(head + "1,1,0,1,1,170,before\n1,1,0.001,,,,contact\n"
+                                                  "1,1,0.002,0,0,-170,after\n1,1,0.003,0.2,0,-160,after\n",
+                                                  "gap.csv"),
+                                    {});
+  const auto v = track_velocities(set, {});
+  ASSERT_EQ(v.size(), 1u);
+  EXPECT_EQ(v[0].frames, 2u);
+  EXPECT_NEAR(v[0].t_sep, 0.0015, 1e-15);
+  // 170 -> -170 degrees is +20 degrees across the empty frame; then +10 degrees in 1 ms.
+  EXPECT_NEAR(set.tracks[0].frames[2].angle, 190.0 * kPi / 180.0, 1e-12);
+  EXPECT_NEAR(v[0].two_frame[3], 10.0 * kPi / 180.0 / 0.001, 1e-9);
+  EXPECT_EQ(error_of(head + "1,1,0,0,0,0,after\n1,1,0.001,,0,0,after\n"), "bad.csv:4: x: empty value");
+}
+
 TEST(TrackingInput, MissingColumnsAreRejected) {
-  EXPECT_EQ(error_of(std::string(kUnits) + "repeat,grain,t,x,z,angle\n1,1,0,0,0,0\n"),
-            "bad.csv:2: y: missing column (one of: y, y_mm, y_m)");
   EXPECT_EQ(error_of(std::string(kUnits) + "grain,t,x,y,z,angle\n1,0,0,0,0,0\n"), "bad.csv:2: repeat: missing column");
   EXPECT_EQ(error_of(std::string(kUnits) + "repeat,grain,x,y,z,angle\n1,1,0,0,0,0\n"),
             "bad.csv:2: t: missing column (one of: t, t_s, t_ms, time, time_s, time_ms, frame)");
