@@ -208,6 +208,34 @@ TEST(GrainTracker, GrainLeavingTheFieldIsCutWhereItReachesTheEdge) {
   }
 }
 
+// A camera on the +Y side sees the scene mirrored: the mirrored frames with --flip-x (and the origin
+// in the mirrored corner) give the same flight, grain 1 still the one at negative X.
+TEST(GrainTracker, MirroredViewWithFlipXGivesTheSameFlight) {
+  const fs::path dir = scratch("mirror");
+  const fs::path mirrored = scratch("mirror_flipped");
+  const auto flights = colliding_pair();
+  testing::write_sequence(dir, Camera{}, flights, 24, kRate, 21);
+  for (const fs::path& f : list_frames(dir)) {
+    cv::Mat img = cv::imread(f.string(), cv::IMREAD_UNCHANGED);
+    cv::flip(img, img, 1);
+    cv::imwrite((mirrored / f.filename()).string(), img);
+  }
+  CameraView flipped = front_view();
+  flipped.flip_x = true;
+  flipped.origin_px = std::array<double, 2>{639.0, 479.0};
+  const Velocities a = track(dir);
+  const Velocities b = track(mirrored, {}, flipped);
+  ASSERT_EQ(b.v.size(), 2u);
+  for (std::size_t g = 0; g < 2; ++g) {
+    EXPECT_EQ(b.v[g].grain, a.v[g].grain);
+    for (std::size_t k : {0u, 2u, 3u}) {
+      EXPECT_NEAR(b.v[g].two_frame[k], a.v[g].two_frame[k], 2e-3 * std::fabs(a.v[g].two_frame[k])) << g << " " << k;
+      EXPECT_NEAR(b.v[g].fit[k].slope, a.v[g].fit[k].slope, 2e-3 * std::fabs(a.v[g].fit[k].slope)) << g << " " << k;
+    }
+  }
+  EXPECT_NEAR(b.tracks.tracks[0].frames.back().position.x(), a.tracks.tracks[0].frames.back().position.x(), 5e-6);
+}
+
 // 16-bit TIFF frames and the per-pixel median background, which needs grains that cross the field
 // (each pixel clear of them in most frames): 1 mm per frame, on rows of their own.
 TEST(GrainTracker, SixteenBitFramesWithMedianBackground) {
