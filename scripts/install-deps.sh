@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
 # Installs cordem's build and test dependencies from Debian 12 packages; safe to run repeatedly.
+#   --paraview  also ParaView (pvpython) and a virtual X server for the test that opens `collide --vtk` frames in it:
+#               about 0.6 GB to download, so only CI (.ci/run) asks for it; without it that test is skipped.
 set -euo pipefail
 packages=(
   build-essential cmake g++ git pkg-config
@@ -8,7 +10,14 @@ packages=(
   libopenmpi-dev openmpi-bin
   clang-14 libclang-rt-14-dev llvm-14
   python3 python3-numpy python3-matplotlib
+  chromium
 )
+for arg in "$@"; do
+  case "$arg" in
+    --paraview) packages+=(paraview python3-paraview xvfb xauth) ;;
+    *) echo "install-deps.sh: unknown option $arg (known: --paraview)" >&2; exit 2 ;;
+  esac
+done
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

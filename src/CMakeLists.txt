@@ -1,6 +1,7 @@
 # Module order is the dependency DAG (STYLE.md 3.1): each module sees only those above it.
 # analysis sees only core and io, so it can read any DEM code's exports without the engine.
-foreach(module core geometry body io contact integrate analysis scene calibrate cli)
+# view (the HTML player) sees only core and io too: it reads a run folder.
+foreach(module core geometry body io contact integrate analysis view scene calibrate cli)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

@@ -1,4 +1,4 @@
-foreach(module core geometry body io contact integrate analysis scene calibrate cli physics)
+foreach(module core geometry body io contact integrate analysis scene calibrate cli view physics)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

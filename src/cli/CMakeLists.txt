@@ -8,12 +8,13 @@ add_executable(cordem
   cmd_simulate.cpp
   cmd_collide.cpp
   cmd_sweep.cpp
+  cmd_view.cpp
   dem_model.cpp
 )
 target_link_libraries(cordem PRIVATE cordem_core CLI11::CLI11 fmt::fmt)
 target_link_libraries(cordem PRIVATE cordem_calibrate)
 target_link_libraries(cordem PRIVATE cordem_analysis)
 target_link_libraries(cordem PRIVATE cordem_scene)
-target_link_libraries(cordem PRIVATE cordem_geometry cordem_io)
+target_link_libraries(cordem PRIVATE cordem_geometry cordem_io cordem_view)
 cordem_set_warnings(cordem)
 set_target_properties(cordem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

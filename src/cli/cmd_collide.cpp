@@ -32,6 +32,7 @@ struct CollideOptions {
   std::uint64_t seed = 1;
   std::string out;
   bool json = false;
+  bool vtk = false;
   std::string params;  // empty: the built-in paper parameters
   std::string template_csv;
   double a_mm = 0, b_mm = 130, c_mm = 72, d_mm = 12, beta_deg = 0;
@@ -86,6 +87,7 @@ void run_collide(const CollideOptions& o) {
   const double cor = o.cor ? *o.cor : table_cor(o.angle_deg, o.velocity);
   if (!(cor > 0 && cor <= 1)) throw InputError("--cor", 0, "", fmt::format("{} is outside (0, 1]", cor));
   if (o.mode != "rig" && o.mode != "direct") throw InputError("--mode", 0, "", "must be rig or direct");
+  if (o.vtk && o.out.empty()) throw InputError("--vtk", 0, "", "needs --out: the frames go into that folder");
 
   scene::CollisionTestConfig config;
   const auto params = calibrate::read_parameters_file(o.params);
@@ -194,6 +196,7 @@ void run_collide(const CollideOptions& o) {
   if (!o.out.empty()) {
     write_file_atomic(std::filesystem::path(o.out) / "collide.json", j.dump(2) + "\n");
     scene::write_collision_export(runs.front(), o.out);  // the first repeat's collision, for analyze and report
+    if (o.vtk) scene::write_collision_vtk(runs.front(), o.out);
   }
   if (o.json) {
     std::printf("%s\n", j.dump(2).c_str());
@@ -249,6 +252,7 @@ const RegisterCommand reg{[](CLI::App& app) {
   cmd->add_option("--seed", o->seed, "Seed of the first repeat");
   cmd->add_option("--out", o->out, "Folder for collide.json and the first run's collision export (bodies.csv, contacts.csv)");
   cmd->add_flag("--json", o->json, "Print JSON");
+  cmd->add_flag("--vtk", o->vtk, "Also write the first run's collision as ParaView frames with the rig's walls into --out");
   cmd->add_flag("--no-fast-forward", o->no_fast_forward, "Detect contacts at every step of free flight too (same results, more steps)");
   cmd->add_option("--params", o->params, "Parameters TOML (default: the paper's, built in)");
   cmd->add_option("--template", o->template_csv, "Grain template CSV (x,y,z,r in metres) instead of the wedge grain");

@@ -90,6 +90,17 @@ void append_points(std::string& out, const std::vector<double>& xyz) {
   out += "</DataArray>\n      </Points>\n";
 }
 
+void append_data_arrays(std::string& out, const char* tag, std::span<const PointDataArray> arrays) {
+  out += fmt::format("      <{}>\n", tag);
+  for (const PointDataArray& a : arrays) {
+    out += fmt::format("        <DataArray type=\"Float64\" Name=\"{}\" NumberOfComponents=\"{}\" format=\"ascii\">",
+                       xml_escape(a.name), a.components);
+    append_values(out, a.values, a.components == 1 ? 6 : 3);
+    out += "</DataArray>\n";
+  }
+  out += fmt::format("      </{}>\n", tag);
+}
+
 }  // namespace
 
 PointDataArray PointDataArray::scalars(std::string name, std::span<const double> values) {
@@ -111,14 +122,7 @@ void write_vtp_points(const std::filesystem::path& path, std::span<const Vec3> p
       "    <Piece NumberOfPoints=\"{}\" NumberOfVerts=\"{}\" NumberOfLines=\"0\" NumberOfStrips=\"0\" "
       "NumberOfPolys=\"0\">\n",
       n, n);
-  out += "      <PointData>\n";
-  for (const PointDataArray& a : arrays) {
-    out += fmt::format("        <DataArray type=\"Float64\" Name=\"{}\" NumberOfComponents=\"{}\" format=\"ascii\">",
-                       xml_escape(a.name), a.components);
-    append_values(out, a.values, a.components == 1 ? 6 : 3);
-    out += "</DataArray>\n";
-  }
-  out += "      </PointData>\n";
+  append_data_arrays(out, "PointData", arrays);
   append_points(out, xyz);
   // One vertex cell per point, so that ParaView draws the points and glyphs them.
   out += "      <Verts>\n        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">";
@@ -140,7 +144,9 @@ void write_vtp_spheres(const std::filesystem::path& path, std::span<const Vec3> 
   write_vtp_points(path, centers, all);
 }
 
-void write_vtp_mesh(const std::filesystem::path& path, const geometry::TriangleMesh& mesh) {
+void write_vtp_mesh(const std::filesystem::path& path, const geometry::TriangleMesh& mesh,
+                    std::span<const PointDataArray> cell_arrays) {
+  validate_arrays(cell_arrays, mesh.triangles.size());
   const std::vector<double> xyz = flatten(mesh.vertices);
   check_finite(xyz, "vertex coordinate");
   std::string out = kHeader;
@@ -148,6 +154,7 @@ void write_vtp_mesh(const std::filesystem::path& path, const geometry::TriangleM
       "    <Piece NumberOfPoints=\"{}\" NumberOfVerts=\"0\" NumberOfLines=\"0\" NumberOfStrips=\"0\" "
       "NumberOfPolys=\"{}\">\n",
       mesh.vertices.size(), mesh.triangles.size());
+  if (!cell_arrays.empty()) append_data_arrays(out, "CellData", cell_arrays);
   append_points(out, xyz);
   out += "      <Polys>\n        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">";
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
@@ -174,6 +181,18 @@ void write_pvd(const std::filesystem::path& path, std::span<const PvdEntry> entr
                        xml_escape(e.file));
   }
   out += "  </Collection>\n</VTKFile>\n";
+  write_file_atomic(path, out);
+}
+
+void write_vtm(const std::filesystem::path& path, std::span<const VtmBlock> blocks) {
+  std::string out =
+      "<?xml version=\"1.0\"?>\n"
+      "<VTKFile type=\"vtkMultiBlockDataSet\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
+      "  <vtkMultiBlockDataSet>\n";
+  for (std::size_t i = 0; i < blocks.size(); ++i)
+    out += fmt::format("    <DataSet index=\"{}\" name=\"{}\" file=\"{}\"/>\n", i, xml_escape(blocks[i].name),
+                       xml_escape(blocks[i].file));
+  out += "  </vtkMultiBlockDataSet>\n</VTKFile>\n";
   write_file_atomic(path, out);
 }
 

@@ -13,7 +13,8 @@
 
 namespace cordem::io {
 
-/// A named point-data array, point-major: components (1 = scalar, 3 = vector) values per point.
+/// A named data array, point-major (or cell-major for cell data): components (1 = scalar, 3 = vector) values per
+/// point (cell).
 struct PointDataArray {
   std::string name;
   int components = 1;
@@ -34,8 +35,9 @@ void write_vtp_points(const std::filesystem::path& path, std::span<const Vec3> p
 void write_vtp_spheres(const std::filesystem::path& path, std::span<const Vec3> centers,
                        std::span<const double> radii, std::span<const PointDataArray> arrays = {});
 
-/// A triangle mesh as VTK polygons (walls, STL geometry).
-void write_vtp_mesh(const std::filesystem::path& path, const geometry::TriangleMesh& mesh);
+/// A triangle mesh as VTK polygons (walls, STL geometry), with optional cell data (one value per triangle).
+void write_vtp_mesh(const std::filesystem::path& path, const geometry::TriangleMesh& mesh,
+                    std::span<const PointDataArray> cell_arrays = {});
 
 /// One entry of a ParaView time series: the file name is written as given (relative to the .pvd).
 struct PvdEntry {
@@ -45,5 +47,14 @@ struct PvdEntry {
 
 /// A .pvd collection listing the files of a time series.
 void write_pvd(const std::filesystem::path& path, std::span<const PvdEntry> entries);
+
+/// One named block of a multiblock file: the file name is written as given (relative to the .vtm).
+struct VtmBlock {
+  std::string name;
+  std::string file;
+};
+
+/// A .vtm multiblock collection: one source in ParaView whose blocks keep their names (the walls of a scene).
+void write_vtm(const std::filesystem::path& path, std::span<const VtmBlock> blocks);
 
 }  // namespace cordem::io

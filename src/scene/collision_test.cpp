@@ -7,6 +7,7 @@
 #include "core/error.hpp"
 #include "io/csv.hpp"
 #include "geometry/wedge_grain.hpp"
+#include "scene/frames.hpp"
 #include "scene/toml_reader.hpp"
 
 #include <fmt/format.h>
@@ -532,6 +533,8 @@ CollisionTestResult finish_collision(integrate::World& world, const CollisionTes
   CollisionTestResult result;
   result.impact = impact;
   result.rig = config.rig;
+  result.grain = config.grain;
+  result.walls = world.walls();
   auto& rec = result.record;
   rec.body_source = rec.contact_source = "collision test";
   for (int i = 0; i < 2; ++i) {
@@ -664,6 +667,34 @@ CollisionTestResult run_collision_test(const CollisionTestConfig& config) {
   return r;
 }
 
+namespace {
+
+// The grain under the template name the export's body_properties.csv gives it.
+geometry::ClumpTemplate export_grain(const CollisionTestResult& result) {
+  if (!result.grain) throw std::logic_error("collision export: the result has no grain template");
+  geometry::ClumpTemplate grain = *result.grain;
+  grain.name = "grain";
+  return grain;
+}
+
+// The grains' path over the record: what the pictures frame.
+ViewRegion collision_region(const CollisionTestResult& result) {
+  Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+  const double r = result.grain->bounding_radius;
+  for (const auto& s : result.record.samples)
+    for (const auto& b : s.body) {
+      lo = lo.cwiseMin(b.position - Vec3::Constant(r));
+      hi = hi.cwiseMax(b.position + Vec3::Constant(r));
+    }
+  ViewRegion region;
+  if (lo.x() > hi.x()) return region;
+  region.centre = 0.5 * (lo + hi);
+  region.half_extent = 0.75 * (hi - lo).maxCoeff();
+  return region;
+}
+
+}  // namespace
+
 void write_collision_export(const CollisionTestResult& result, const std::filesystem::path& dir) {
   using io::format_double;
   const auto& rec = result.record;
@@ -702,6 +733,31 @@ void write_collision_export(const CollisionTestResult& result, const std::filesy
   write_file_atomic(dir / "body_properties.csv", props);
   write_file_atomic(dir / "bodies.csv", bodies);
   write_file_atomic(dir / "contacts.csv", contacts);
+  const geometry::ClumpTemplate grain = export_grain(result);
+  write_scene_geometry(dir, {&grain}, result.walls, collision_region(result));
+}
+
+void write_collision_vtk(const CollisionTestResult& result, const std::filesystem::path& dir) {
+  const geometry::ClumpTemplate grain = export_grain(result);
+  const auto& rec = result.record;
+  VtkSeries series(dir, result.walls, collision_region(result));
+  for (std::size_t i = 0; i < rec.samples.size(); ++i) {
+    const auto& s = rec.samples[i];
+    Frame f;
+    f.time = s.time;
+    for (int k = 0; k < 2; ++k)
+      f.bodies.push_back({rec.body[k].id, &grain, s.body[k].position, s.body[k].orientation, s.body[k].velocity,
+                          s.body[k].angular_velocity, rec.body[k].mass, analysis::translational_energy(rec, s, k),
+                          analysis::rotational_energy(rec, s, k)});
+    for (std::size_t c = 0; c < s.contacts.size(); ++c) {
+      const auto& p = s.contacts[c];
+      const auto& x = result.contact_extras[i][c];
+      f.contacts.push_back({rec.body[0].id, rec.body[1].id, x.sphere_1, x.sphere_2, p.point, p.normal, p.overlap,
+                            x.normal_elastic, x.normal_damping, p.tangential_force});
+    }
+    series.write(f);
+  }
+  series.finish();
 }
 
 namespace {

@@ -171,6 +171,8 @@ struct CollisionTestResult {
   double mean_pairs = std::numeric_limits<double>::quiet_NaN();
   std::array<double, 2> lever_arm{std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};  // PairDamping
   double damping_scale_k = std::numeric_limits<double>::quiet_NaN();
+  std::shared_ptr<const geometry::ClumpTemplate> grain;  // both grains' template
+  std::vector<body::Wall> walls;                          // rig mode: the plates, shafts and trestle
 };
 
 /// State of both grains just before their first contact; independent of the grain-grain COR, so it is
@@ -224,8 +226,12 @@ CameraSpin camera_angular_velocity_y(const std::vector<Quat>& frames, double spa
 analysis::Sample collision_sample(const integrate::World& world, std::vector<ContactExtras>* extras = nullptr);
 
 /// Writes the sampled collision as a cordem simulation export (body_properties.csv, bodies.csv, contacts.csv),
-/// readable by `cordem analyze` and `cordem report`.
+/// readable by `cordem analyze` and `cordem report`, with its geometry (shapes.csv, walls.csv) for `cordem view`.
 void write_collision_export(const CollisionTestResult& result, const std::filesystem::path& dir);
+
+/// Writes the sampled collision as ParaView frames into dir (scene::VtkSeries: spheres, bodies, contacts, the rig's
+/// walls as surfaces, frames.pvd and the state frames.pvsm): what `collide --vtk` adds to the export.
+void write_collision_vtk(const CollisionTestResult& result, const std::filesystem::path& dir);
 
 /// The default grain: the wedge maize kernel of docs/grain.md (42 spheres, r_min 1.9 mm).
 std::shared_ptr<const geometry::ClumpTemplate> default_grain();

@@ -124,6 +124,11 @@ Recorder::Recorder(const Scene& scene, std::filesystem::path dir)
                            format_double(shape.bounding_radius)});
   }
   write_file_atomic(dir_ / "body_properties.csv", props);
+  const ViewRegion region = view_region(world);
+  std::vector<const geometry::ClumpTemplate*> shapes;
+  for (const auto& shape : world.shapes()) shapes.push_back(&shape);
+  write_scene_geometry(dir_, shapes, world.walls(), region);
+  if (scene.output.vtk) vtk_ = std::make_unique<VtkSeries>(dir_, world.walls(), region);
   if (scene.output.bodies)
     bodies_ = std::make_unique<OpenFile>(dir_ / "bodies.csv", "t,id,x,y,z,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,ke_trans,ke_rot");
   if (scene.output.contacts)
@@ -183,36 +188,11 @@ void Recorder::record(const integrate::World& world) {
   }
 }
 
-void Recorder::write_vtk_frame(const integrate::World& world) {
-  const auto& b = world.bodies();
-  std::size_t n_spheres = 0;
-  for (std::size_t i = 0; i < b.size(); ++i) n_spheres += world.shapes()[b.shape[i]].radius.size();
-  std::vector<Vec3> centers, q_xyz, axis1;
-  std::vector<double> radii, body_id, q_w;
-  centers.reserve(n_spheres);
-  for (std::uint32_t s = 0; s < n_spheres; ++s) {
-    const std::uint32_t bi = world.sphere_body(s);
-    centers.push_back(world.sphere_center(s));
-    radii.push_back(world.sphere_radius(s));
-    body_id.push_back(static_cast<double>(b.user_id[bi]));
-    const Quat& q = b.orientation[bi];
-    q_w.push_back(q.w());
-    q_xyz.emplace_back(q.x(), q.y(), q.z());
-    axis1.push_back(q * Vec3::UnitX());  // principal axis of the smallest moment (the long axis of a grain)
-  }
-  const std::vector<io::PointDataArray> arrays = {
-      io::PointDataArray::scalars("body_id", body_id), io::PointDataArray::scalars("q_w", q_w),
-      io::PointDataArray::vectors("q_xyz", q_xyz), io::PointDataArray::vectors("axis1", axis1)};
-  const std::string name = fmt::format("frame_{:06d}.vtp", vtk_frames_.size());
-  io::write_vtp_spheres(dir_ / "vtk" / name, centers, radii, arrays);
-  vtk_frames_.push_back({world.time(), "vtk/" + name});
-}
-
 void Recorder::after_step(const integrate::World& world) {
   if (clock_.due(world)) record(world);
   const double eps = 1e-9 * world.config().time_step;
-  if (scene_.output.vtk && world.time() + eps >= next_vtk_) {
-    write_vtk_frame(world);
+  if (vtk_ && world.time() + eps >= next_vtk_) {
+    vtk_->write(world_frame(world));
     next_vtk_ = next_grid_time(world.time(), scene_.output.vtk_interval);
   }
   while (next_checkpoint_ < scene_.output.checkpoint_times.size() &&
@@ -239,7 +219,7 @@ void Recorder::write_checkpoint(const integrate::World& world, const std::filesy
 void Recorder::finish(const integrate::World& world, double wall_seconds) {
   if (bodies_) bodies_->close_and_rename();
   if (contacts_) contacts_->close_and_rename();
-  if (scene_.output.vtk && !vtk_frames_.empty()) io::write_pvd(dir_ / "frames.pvd", vtk_frames_);
+  if (vtk_) vtk_->finish();
   if (scene_.output.final_checkpoint) write_checkpoint(world, dir_ / "checkpoint.json");
   nlohmann::json summary = {
       {"cordem_version", kVersion},

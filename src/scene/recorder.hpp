@@ -4,7 +4,7 @@
 // (docs/formats.md), sampling at a low rate and at a high rate inside a trigger window (METHOD.md §4).
 #pragma once
 
-#include "io/vtk.hpp"
+#include "scene/frames.hpp"
 #include "scene/scene.hpp"
 
 #include <cstdio>
@@ -39,7 +39,7 @@ class SampleClock {
 
 class Recorder {
  public:
-  /// Creates DIR; writes body_properties.csv at once; the time series go to temporary files until finish().
+  /// Creates DIR; writes body_properties.csv, shapes.csv and walls.csv at once; the time series go to temporary files until finish().
   Recorder(const Scene& scene, std::filesystem::path dir);
   ~Recorder();
   /// Call after every step (and once before the first step for the initial state).
@@ -53,7 +53,6 @@ class Recorder {
 
  private:
   void write_checkpoint(const integrate::World& world, const std::filesystem::path& path) const;
-  void write_vtk_frame(const integrate::World& world);
   const Scene& scene_;
   std::filesystem::path dir_;
   SampleClock clock_;
@@ -62,7 +61,7 @@ class Recorder {
   std::unique_ptr<OpenFile> contacts_;
   std::size_t samples_ = 0;
   std::size_t contact_rows_ = 0;
-  std::vector<io::PvdEntry> vtk_frames_;
+  std::unique_ptr<VtkSeries> vtk_;
   double next_vtk_ = 0;
   std::size_t next_checkpoint_ = 0;
 };

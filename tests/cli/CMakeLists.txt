@@ -46,3 +46,8 @@ else()
     LABELS cli)
   add_dependencies(cordem_cli_no_mpi_tests cordem)
 endif()
+cordem_test_binary(cordem_cli_view_tests
+  SOURCES view_test.cpp
+  DEPS cordem_core nlohmann_json::nlohmann_json
+  LABELS cli)
+add_dependencies(cordem_cli_view_tests cordem)

@@ -16,3 +16,9 @@ cordem_test_binary(cordem_collision_tests
   DEPS cordem_scene cordem_calibrate
   LABELS slow)
 add_dependencies(cordem_collision_tests cordem)
+
+# VTK frames and the ParaView state against mechanics (momentum, rigid-body kinematics, closed surfaces).
+cordem_test_binary(cordem_frames_tests
+  SOURCES frames_test.cpp
+  DEPS cordem_scene
+  LABELS unit physics)
