@@ -8,10 +8,12 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
+#include <cstdint>
+#include <optional>
 #include <cmath>
 #include <fstream>
 #include <map>
-#include <sstream>
 #include <stdexcept>
 
 namespace cordem::view {
@@ -114,7 +116,7 @@ nlohmann::json read_run(const fs::path& dir, std::size_t max_frames) {
                     cz = rows.column("z"), cqw = rows.column("qw"), cqx = rows.column("qx"), cqy = rows.column("qy"),
                     cqz = rows.column("qz"), ckt = rows.column("ke_trans"), ckr = rows.column("ke_rot");
   struct Sample {
-    double time;
+    double time = 0;
     std::vector<double> pose;  // x y z qx qy qz qw per body
     std::vector<bool> seen;
     double ke_trans = 0, ke_rot = 0, elastic = 0;
@@ -127,7 +129,11 @@ nlohmann::json read_run(const fs::path& dir, std::size_t max_frames) {
     if (samples.empty() || t != samples.back().time) {
       if (!samples.empty() && t < samples.back().time)
         throw InputError(rows.source(), rows.line_of(r), "t", "time goes backwards");
-      samples.push_back({t, std::vector<double>(7 * bodies.size(), 0.0), std::vector<bool>(bodies.size(), false)});
+      Sample next;
+      next.time = t;
+      next.pose.assign(7 * bodies.size(), 0.0);
+      next.seen.assign(bodies.size(), false);
+      samples.push_back(std::move(next));
       sample_at[t] = samples.size() - 1;
     }
     Sample& s = samples.back();

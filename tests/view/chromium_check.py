@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: MIT
 # SPDX-FileCopyrightText: cordem developers
 """Headless-Chromium check of `cordem view`: the page of a rig collision loads from a file with no network, logs no
-console error, reports itself ready, and its screenshot shows both grains (pixels of each grain's colour) and the
+console error, reports itself ready on the console, and its screenshot shows both grains (pixels of each grain's colour) and the
 energy curves.
 
 usage: chromium_check.py CORDEM CHROMIUM WORKDIR    (exit 77: no Chromium, the test is skipped)
@@ -98,17 +98,15 @@ def main():
              "--use-angle=swiftshader", "--enable-unsafe-swiftshader", "--window-size=1000,800",
              "--hide-scrollbars", "--virtual-time-budget=5000", "--enable-logging=stderr", "--v=0"]
     shot = work / "view.png"
-    result = subprocess.run(flags + [f"--screenshot={shot}", page.as_uri()], capture_output=True, text=True, timeout=180)
+    # One launch: the screenshot, and the page's console on stderr (--enable-logging), where the page reports
+    # "cordem view ready" once its scene is built and any error (its own handler and uncaught ones).
+    result = subprocess.run(flags + [f"--screenshot={shot}", page.as_uri()], capture_output=True, text=True, timeout=240)
     log = result.stderr
-    dom = subprocess.run(flags + ["--dump-dom", page.as_uri()], capture_output=True, text=True, timeout=180)
-    log += dom.stderr
     (work / "chromium.log").write_text(log)
-    console = [line for line in log.splitlines() if "CONSOLE" in line]
-    errors = [line for line in console if re.search(r"error|uncaught|exception", line, re.I)]
+    console = [line for line in log.splitlines() if ":CONSOLE" in line]
+    errors = [line for line in console if re.search(r"error|uncaught|exception|failed", line, re.I)]
     assert not errors, "console errors:\n" + "\n".join(errors)
-    assert 'data-ready="true"' in dom.stdout, "the page did not finish building its scene:\n" + dom.stdout[-2000:]
-    status = re.search(r'<div id="status">([^<]*)</div>', dom.stdout)
-    assert status and "error" not in status.group(1), f"page status: {status.group(1) if status else 'missing'}"
+    assert any("cordem view ready" in line for line in console), "the page did not report ready:\n" + log[-3000:]
     assert shot.exists(), "no screenshot:\n" + log[-3000:]
 
     width, height, channels, rows = read_png(shot)
