@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs cordem's build and test dependencies from Debian 12 packages; safe to run repeatedly.
-#   --paraview  also ParaView (pvpython) and a virtual X server for the test that opens `collide --vtk` frames in it:
-#               about 0.6 GB to download, so only CI (.ci/run) asks for it; without it that test is skipped.
+#   --paraview  also ParaView (pvpython) for the test that opens `collide --vtk` frames in it: several hundred MB to
+#               download, so only CI (.ci/run) asks for it; without it that test is skipped.
 set -euo pipefail
 packages=(
   build-essential cmake g++ git pkg-config
@@ -14,7 +14,7 @@ packages=(
 )
 for arg in "$@"; do
   case "$arg" in
-    --paraview) packages+=(paraview python3-paraview xvfb xauth) ;;
+    --paraview) packages+=(paraview python3-paraview) ;;
     *) echo "install-deps.sh: unknown option $arg (known: --paraview)" >&2; exit 2 ;;
   esac
 done

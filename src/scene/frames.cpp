@@ -178,7 +178,8 @@ void VtkSeries::write(const Frame& frame) {
     largest_speed_ = std::max(largest_speed_, b.velocity.norm());
   }
   // Contact forces on each sphere and each body: +F on a, -F on b (walls take theirs silently).
-  std::map<std::int64_t, Vec3> body_force;
+  std::map<std::int64_t, Vec3> body_force;  // Eigen leaves a default Vec3 unset: every body starts at zero
+  for (const FrameBody& b : frame.bodies) body_force[b.id] = Vec3::Zero();
   std::vector<Vec3> c_point, c_force, c_normal, c_tangential;
   std::vector<double> c_body_a, c_body_b, c_sphere_a, c_sphere_b, c_fn, c_fe, c_fd, c_overlap;
   const auto sphere_of = [&](std::int64_t id, std::uint32_t local) {
@@ -190,10 +191,10 @@ void VtkSeries::write(const Frame& frame) {
     const Vec3 f = c.force_on_a();
     largest_force_ = std::max(largest_force_, f.norm());
     force[sphere_of(c.body_a, c.sphere_a)] += f;
-    body_force[c.body_a] += f;
+    body_force.at(c.body_a) += f;
     if (c.body_b >= 0) {
       force[sphere_of(c.body_b, c.sphere_b)] -= f;
-      body_force[c.body_b] -= f;
+      body_force.at(c.body_b) -= f;
     }
     c_point.push_back(c.point);
     c_force.push_back(f);
@@ -225,7 +226,7 @@ void VtkSeries::write(const Frame& frame) {
     b_position.push_back(b.position);
     b_velocity.push_back(b.velocity);
     b_angular.push_back(b.angular_velocity);
-    b_force.push_back(body_force.count(b.id) ? body_force[b.id] : Vec3::Zero());
+    b_force.push_back(body_force.at(b.id));
     b_axis1.push_back(b.orientation * Vec3::UnitX());
     b_id.push_back(static_cast<double>(b.id));
     b_mass.push_back(b.mass);

@@ -3,7 +3,6 @@
 # installs ParaView.
 find_program(CORDEM_CHROMIUM NAMES chromium chromium-browser)
 find_program(CORDEM_PVPYTHON pvpython)
-find_program(CORDEM_XVFB_RUN xvfb-run)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
 add_test(NAME view_chromium
@@ -11,5 +10,5 @@ add_test(NAME view_chromium
           "${CORDEM_CHROMIUM}" ${CMAKE_CURRENT_BINARY_DIR}/chromium)
 add_test(NAME view_paraview
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/paraview_test.sh $<TARGET_FILE:cordem> "${CORDEM_PVPYTHON}"
-          "${CORDEM_XVFB_RUN}" ${CMAKE_CURRENT_BINARY_DIR}/paraview)
+          ${CMAKE_CURRENT_BINARY_DIR}/paraview)
 set_tests_properties(view_chromium view_paraview PROPERTIES LABELS cli SKIP_RETURN_CODE 77 TIMEOUT 300)

@@ -85,7 +85,7 @@ def main():
     run = work / "collide"
     # The rig with its plates at the paper's 60 deg / 0.9 m/s geometry, given so the rig search is skipped.
     subprocess.run([cordem, "collide", "--angle", "60", "--velocity", "0.9", "--cor", "0.45", "--mode", "rig",
-                    "--a", "19.15", "--beta", "47.6", "--out", str(run)], check=True, stdout=subprocess.DEVNULL)
+                    "--a", "59.8", "--beta", "49.672", "--out", str(run)], check=True, stdout=subprocess.DEVNULL)
     subprocess.run([cordem, "view", str(run)], check=True, stdout=subprocess.DEVNULL)
     page = run / "view.html"
     html = page.read_text()

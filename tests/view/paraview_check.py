@@ -78,5 +78,9 @@ if force is not None:
 
 if problems:
     print("\n".join(problems))
-    sys.exit(1)
-print(f"ParaView read {len(times)} frames, walls {names}, {touching} sampled frames in contact; the state loads")
+else:
+    print(f"ParaView read {len(times)} frames, walls {names}, {touching} sampled frames in contact; the state loads")
+sys.stdout.flush()
+# Debian's ParaView aborts while tearing down the state's render view where there is no display, after everything
+# here has run: leave without the teardown.
+os._exit(1 if problems else 0)
