@@ -65,9 +65,18 @@ check(touching > 0, "no frame with a contact")
 # The state file opens the same files from a folder that is not the current one.
 os.chdir("/")
 LoadState(os.path.join(folder, "frames.pvsm"), data_directory=folder)
-sources = {name for (name, _id) in GetSources().keys()}
-for reader in ("frames.pvd", "bodies.pvd", "contacts.pvd", "walls.vtm"):
-    check(any(reader.split(".")[0] in s for s in sources), f"state: no reader of {reader} (sources {sorted(sources)})")
+opened = set()
+for proxy in GetSources().values():
+    if proxy.GetProperty("FileName") is not None:
+        file = proxy.GetProperty("FileName").GetData()
+        file = file[0] if isinstance(file, list) else file  # a list for the multiblock reader
+        name = os.path.relpath(os.path.join(folder, file), folder)
+        opened.add(name)
+        proxy.UpdatePipeline(times[0])
+        # The first frame is before the first contact: only the contacts have no points there.
+        check(name == "contacts.pvd" or proxy.GetDataInformation().GetNumberOfPoints() > 0, f"state: {name} read no points")
+for reader in ("frames.pvd", "bodies.pvd", "contacts.pvd", os.path.join("vtk", "walls.vtm")):
+    check(reader in opened, f"state: no reader of {reader} (it opens {sorted(opened)})")
 glyph = FindSource("spheres (radius)")
 check(glyph is not None and glyph.GlyphType.GetXMLName() == "SphereSource", "state: spheres are not glyphed as spheres")
 check(glyph is not None and list(glyph.ScaleArray) == ["POINTS", "radius"], "state: spheres not scaled by radius")
