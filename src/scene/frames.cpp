@@ -79,7 +79,8 @@ ViewRegion view_region(const integrate::World& world) {
   ViewRegion r;
   if (lo.x() > hi.x()) return r;  // nothing to bound: the default square
   r.centre = 0.5 * (lo + hi);
-  r.half_extent = std::max(0.75 * (hi - lo).maxCoeff(), 1e-3);
+  // Bodies move: an infinite plane gets room for them to travel a size or so beyond where they start.
+  r.half_extent = std::max(1.5 * (hi - lo).maxCoeff(), 1e-3);
   return r;
 }
 

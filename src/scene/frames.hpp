@@ -60,7 +60,7 @@ struct ViewRegion {
   double half_extent = 0.1;
 };
 
-/// Bodies' bounding spheres and the finite walls, with a margin of a quarter of the size on each side.
+/// Bodies' bounding spheres and the finite walls at the start; half-width 1.5 times the size of their box.
 ViewRegion view_region(const integrate::World& world);
 
 /// The wall as triangles: a rectangle two, a box twelve (outward), a mesh as it is, a plane a square of the region's
