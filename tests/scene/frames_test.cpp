@@ -36,16 +36,17 @@ TEST(VtkFrames, ContactForcesIntegrateToTheMomentumChange) {
   body::Interaction inter;
   inter.restitution = 0.5;
   inter.static_friction = 0.4;
-  const double dt = 2e-7;
+  const double dt = 5e-7;  // 1.3 % of the Rayleigh time step
   integrate::World world = testing::make_world({m}, inter, {testing::sphere_shape(2e-3), testing::sphere_shape(3e-3)}, dt);
-  world.add_body(0, 0, Vec3(-2.6e-3, 0, 0.5e-3), Vec3(0.8, 0, 0), Quat::Identity(), Vec3::Zero(), 7);
-  world.add_body(1, 0, Vec3(3.1e-3, 0, -0.5e-3), Vec3(-0.5, 0.1, 0), Quat::Identity(), Vec3::Zero(), 9);
+  // 20 um apart along the line of centres, which is 11.5 deg off the approach direction.
+  world.add_body(0, 0, Vec3(-2.0e-3, 0, 0.5e-3), Vec3(0.8, 0, 0), Quat::Identity(), Vec3::Zero(), 7);
+  world.add_body(1, 0, Vec3(2.9194e-3, 0, -0.5e-3), Vec3(-0.5, 0.1, 0), Quat::Identity(), Vec3::Zero(), 9);
   world.initialize();
   const auto dir = testing::scratch_dir("VtkFrames.Momentum");
   VtkSeries series(dir, world.walls(), view_region(world));
   series.write(world_frame(world));
   int touching_steps = 0;
-  for (int s = 0; s < 400; ++s) {
+  for (int s = 0; s < 2000 && (touching_steps == 0 || !world.contacts().empty()); ++s) {
     world.step();
     series.write(world_frame(world));
     touching_steps += world.contacts().empty() ? 0 : 1;
