@@ -64,3 +64,8 @@ cordem_test_binary(cordem_cli_track_images_tests
   LABELS cli)
 target_include_directories(cordem_cli_track_images_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 add_dependencies(cordem_cli_track_images_tests cordem)
+cordem_test_binary(cordem_cli_view_tests
+  SOURCES view_test.cpp
+  DEPS cordem_core nlohmann_json::nlohmann_json
+  LABELS cli)
+add_dependencies(cordem_cli_view_tests cordem)
