@@ -32,6 +32,7 @@ if(CORDEM_SANITIZE)
 endif()
 
 include(cmake/cordem_warnings.cmake)
+include(GNUInstallDirs)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)
@@ -54,11 +55,41 @@ if(CORDEM_MPI)
   endif()
 endif()
 
+# The Python module (docs/python.md): on by default where pybind11 is found. Debian's pybind11-dev and python3-numpy
+# serve Debian's python3, so that interpreter comes first, over one earlier on PATH (-DPython_EXECUTABLE picks another).
+if(NOT DEFINED Python_EXECUTABLE AND NOT DEFINED Python_ROOT_DIR AND EXISTS /usr/bin/python3)
+  set(Python_ROOT_DIR /usr)
+endif()
+find_package(Python 3 COMPONENTS Interpreter Development.Module QUIET)
+if(Python_FOUND)
+  find_package(pybind11 2.10 CONFIG QUIET)
+endif()
+# An AddressSanitizer-instrumented module cannot load into an uninstrumented python3: off in sanitizer builds.
+set(cordem_python_default OFF)
+if(pybind11_FOUND AND NOT CORDEM_SANITIZE)
+  set(cordem_python_default ON)
+endif()
+option(CORDEM_PYTHON "Build the Python module (needs pybind11 and the Python headers)" ${cordem_python_default})
+if(CORDEM_PYTHON)
+  if(NOT pybind11_FOUND)
+    message(FATAL_ERROR "CORDEM_PYTHON needs pybind11 and the Python headers (Debian: pybind11-dev python3-dev)")
+  endif()
+  # The extension links the modules' static libraries, so every object is compiled position-independent.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
+
 # Git commit for provenance records; empty outside a checkout.
 execute_process(COMMAND git rev-parse HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
   OUTPUT_VARIABLE CORDEM_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
 
 add_subdirectory(src)
+
+# `cmake --install build [--prefix DIR]`: bin/cordem, the Python module (src/python), and under share/ the data the
+# binary has compiled in (a user's starting point for their own inputs), the examples and the documents.
+install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/cordem/data)
+install(DIRECTORY examples/ DESTINATION ${CMAKE_INSTALL_DATADIR}/cordem/examples)
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 if(CORDEM_BUILD_TESTS)
   enable_testing()

@@ -7,7 +7,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev libomp-dev
   libopenmpi-dev openmpi-bin
   clang-14 libclang-rt-14-dev llvm-14
-  python3 python3-numpy python3-matplotlib
+  python3 python3-numpy python3-matplotlib python3-dev pybind11-dev
 )
 missing=()
 for p in "${packages[@]}"; do

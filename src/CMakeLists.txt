@@ -5,3 +5,7 @@ foreach(module core geometry body io contact integrate analysis scene calibrate 
     add_subdirectory(${module})
   endif()
 endforeach()
+# The Python module wraps the commands (cli).
+if(CORDEM_PYTHON)
+  add_subdirectory(python)
+endif()

@@ -3,3 +3,6 @@ foreach(module core geometry body io contact integrate analysis scene calibrate 
     add_subdirectory(${module})
   endif()
 endforeach()
+if(CORDEM_PYTHON)
+  add_subdirectory(python)
+endif()

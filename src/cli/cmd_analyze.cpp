@@ -5,6 +5,7 @@
 #include "analysis/collision_json.hpp"
 #include "analysis/export_record.hpp"
 #include "cli/command_registry.hpp"
+#include "cli/commands.hpp"
 #include "core/error.hpp"
 #include "io/cordem_export.hpp"
 #include "io/edem_csv.hpp"
@@ -29,7 +30,13 @@ struct AnalyzeArgs {
   analysis::AnalysisOptions options;
 };
 
-void run_analyze(AnalyzeArgs& a) {
+// The JSON of --json and the text otherwise.
+struct AnalyzeReport {
+  nlohmann::json json;
+  std::string text;
+};
+
+AnalyzeReport analyze(AnalyzeArgs& a) {
   const std::string cli = "cordem analyze";
   if (a.format == "edem" && a.map.empty()) throw InputError(cli, 0, "--map", "--format edem needs a column map (docs/edem.md)");
   if (a.format != "edem" && !a.map.empty()) throw InputError(cli, 0, "--map", "only --format edem reads a column map");
@@ -58,14 +65,10 @@ void run_analyze(AnalyzeArgs& a) {
       }
     }
   }
-  if (a.json)
-    std::fputs((nlohmann::json{{"collisions", out}}.dump(2) + "\n").c_str(), stdout);
-  else
-    std::fputs(text.c_str(), stdout);
+  return {nlohmann::json{{"collisions", out}}, std::move(text)};
 }
 
-const RegisterCommand kRegister([](CLI::App& app) {
-  auto args = std::make_shared<AnalyzeArgs>();
+CLI::App* add_analyze(CLI::App& app, const std::shared_ptr<AnalyzeArgs>& args) {
   CLI::App* cmd = app.add_subcommand("analyze", "Energetic (Stronge), kinematic and kinetic COR of recorded collisions");
   cmd->add_option("paths", args->paths,
                   "cordem: export folder; liggghts: input script; edem: folder of the files the map names")
@@ -86,8 +89,22 @@ const RegisterCommand kRegister([](CLI::App& app) {
                   "Sticking when |v_s| is below this fraction of the approach normal speed")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  cmd->callback([args] { run_analyze(*args); });
+  return cmd;
+}
+
+const RegisterCommand kRegister([](CLI::App& app) {
+  auto args = std::make_shared<AnalyzeArgs>();
+  add_analyze(app, args)->callback([args] {
+    const AnalyzeReport report = analyze(*args);
+    std::fputs(args->json ? (report.json.dump(2) + "\n").c_str() : report.text.c_str(), stdout);
+  });
 });
 
 }  // namespace
+
+JsonWork declare_analyze(CLI::App& app) {
+  auto args = std::make_shared<AnalyzeArgs>();
+  add_analyze(app, args);
+  return [args] { return analyze(*args).json; };
+}
 }  // namespace cordem::cli

@@ -5,7 +5,9 @@
 #include "calibrate/forward_model.hpp"
 #include "calibrate/inputs.hpp"
 #include "calibrate/mpi_farm.hpp"
+#include "calibrate/outputs.hpp"
 #include "cli/command_registry.hpp"
+#include "cli/commands.hpp"
 #include "core/error.hpp"
 
 #include <fmt/format.h>
@@ -121,15 +123,21 @@ Prepared prepare(const CalibrateArgs& a, int jobs) {
   return p;
 }
 
-void run(const CalibrateArgs& a) {
+// A finished campaign on rank 0 and what its summary is made from; on the other ranks, nothing (they served).
+struct CalibrateRun {
+  std::optional<Prepared> prepared;
+  calibrate::CampaignRun result;
+  int ranks = 1;
+};
+
+CalibrateRun calibrate_campaign(const CalibrateArgs& a) {
   using namespace cordem::calibrate;
-  if (a.list_models) {
-    for (const auto& name : forward_model_names()) fmt::print("{}\n", name);
-    return;
-  }
   const MpiSession session("calibrate");
   const int jobs = a.jobs_given ? a.jobs : session.default_jobs();
-  if (session.rank() > 0) return serve(session, jobs);
+  if (session.rank() > 0) {
+    serve(session, jobs);
+    return {};
+  }
   std::optional<Prepared> prepared;
   try {
     prepared = prepare(a, jobs);
@@ -140,7 +148,20 @@ void run(const CalibrateArgs& a) {
   const Prepared& p = *prepared;
   session.broadcast(pack_strings({"ok", a.model, p.context.parameters_path, p.context.parameters_text, p.model.identity}));
 
-  const CampaignRun result = run_campaign(p.inputs, p.options, p.model, &session);
+  CampaignRun result = run_campaign(p.inputs, p.options, p.model, &session);
+  return {std::move(prepared), std::move(result), session.size()};
+}
+
+void run(const CalibrateArgs& a) {
+  using namespace cordem::calibrate;
+  if (a.list_models) {
+    for (const auto& name : forward_model_names()) fmt::print("{}\n", name);
+    return;
+  }
+  const CalibrateRun campaign = calibrate_campaign(a);
+  if (!campaign.prepared) return;
+  const Prepared& p = *campaign.prepared;
+  const CampaignRun& result = campaign.result;
   for (const auto& r : result.results) {
     const auto& c = r.condition;
     std::string value = std::isfinite(r.value) ? fmt::format("e = {:.4f}", r.value) : std::string("no value");
@@ -150,8 +171,8 @@ void run(const CalibrateArgs& a) {
                c.kinematic_cor_mean, to_string(r.status), value);
   }
   std::string where;
-  if (session.size() > 1) {
-    where = " over " + std::to_string(session.size()) + " ranks (";
+  if (campaign.ranks > 1) {
+    where = " over " + std::to_string(campaign.ranks) + " ranks (";
     for (const auto& w : result.ranks) where += fmt::format("{}{}", w.rank ? ", " : "", w.simulations_run);
     where += " run by each)";
   }
@@ -159,8 +180,8 @@ void run(const CalibrateArgs& a) {
              result.simulations_run, where, result.simulations_from_journal, p.options.out_dir.string());
 }
 
-const RegisterCommand kRegister([](CLI::App& app) {
-  auto args = std::make_shared<CalibrateArgs>();
+// The subcommand and its --jobs option (whether it was given decides the default).
+std::pair<CLI::App*, CLI::Option*> add_calibrate(CLI::App& app, const std::shared_ptr<CalibrateArgs>& args) {
   CLI::App* cmd = app.add_subcommand(
       "calibrate",
       "Calibrate the energetic COR of grain-grain contacts: for each impact condition find the input COR that "
@@ -227,6 +248,12 @@ const RegisterCommand kRegister([](CLI::App& app) {
   // For tests and development only (docs/calibration.md): a synthetic model calibrates nothing.
   cmd->add_option("--model", args->model, "Forward model: dem, or synthetic-* for testing")->group("");
   cmd->add_flag("--list-models", args->list_models, "Print the registered forward models and exit")->group("");
+  return {cmd, jobs};
+}
+
+const RegisterCommand kRegister([](CLI::App& app) {
+  auto args = std::make_shared<CalibrateArgs>();
+  const auto [cmd, jobs] = add_calibrate(app, args);
   cmd->callback([args, jobs] {
     args->jobs_given = jobs->count() > 0;
     run(*args);
@@ -234,5 +261,18 @@ const RegisterCommand kRegister([](CLI::App& app) {
 });
 
 }  // namespace
+
+JsonWork declare_calibrate(CLI::App& app) {
+  auto args = std::make_shared<CalibrateArgs>();
+  CLI::Option* jobs = add_calibrate(app, args).second;
+  return [args, jobs]() -> nlohmann::json {
+    args->jobs_given = jobs->count() > 0;
+    if (args->list_models) return calibrate::forward_model_names();
+    const CalibrateRun campaign = calibrate_campaign(*args);
+    if (!campaign.prepared) return nullptr;
+    const Prepared& p = *campaign.prepared;
+    return nlohmann::json::parse(calibrate::summary_json(p.inputs, p.options, p.model, campaign.result.results));
+  };
+}
 
 }  // namespace cordem::cli

@@ -5,6 +5,7 @@
 #include "calibrate/campaign.hpp"
 #include "calibrate/inputs.hpp"
 #include "cli/command_registry.hpp"
+#include "cli/commands.hpp"
 #include "contact/options.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
@@ -79,7 +80,14 @@ double table_cor(double angle, double velocity) {
                                "for {} deg, {} m/s", angle, velocity));
 }
 
-void run_collide(const CollideOptions& o) {
+// The runs and what the JSON is made from, for the text output.
+struct CollideRun {
+  nlohmann::json json;
+  scene::CollisionTestConfig config;
+  std::vector<scene::CollisionTestResult> runs;
+};
+
+CollideRun collide(const CollideOptions& o) {
   if (!(o.angle_deg > 0 && o.angle_deg < 90)) throw InputError("--angle", 0, "", fmt::format("{} is outside (0, 90) degrees", o.angle_deg));
   if (!(o.velocity > 0)) throw InputError("--velocity", 0, "", fmt::format("{} m/s is not a positive speed", o.velocity));
   if (o.repeats < 1) throw InputError("--repeats", 0, "", "must be at least 1");
@@ -195,6 +203,17 @@ void run_collide(const CollideOptions& o) {
     write_file_atomic(std::filesystem::path(o.out) / "collide.json", j.dump(2) + "\n");
     scene::write_collision_export(runs.front(), o.out);  // the first repeat's collision, for analyze and report
   }
+  return {std::move(j), std::move(config), std::move(runs)};
+}
+
+void print_collide(const CollideOptions& o, const CollideRun& run) {
+  const nlohmann::json& j = run.json;
+  const scene::CollisionTestConfig& config = run.config;
+  const std::vector<scene::CollisionTestResult>& runs = run.runs;
+  const double cor = j["input"]["cor"].get<double>();
+  const double simulated = j["run"]["simulated_s"].get<double>();
+  const auto steps = j["run"]["steps"].get<std::uint64_t>();
+  const double wall = j["run"]["wall_s"].get<double>();
   if (o.json) {
     std::printf("%s\n", j.dump(2).c_str());
     return;
@@ -238,8 +257,7 @@ void run_collide(const CollideOptions& o) {
   std::printf("%s", fmt::format("  {} steps, {:.3g} s simulated, {:.3g} s wall\n", steps, simulated, wall).c_str());
 }
 
-const RegisterCommand reg{[](CLI::App& app) {
-  auto o = std::make_shared<CollideOptions>();
+CLI::App* add_collide(CLI::App& app, const std::shared_ptr<CollideOptions>& o) {
   CLI::App* cmd = app.add_subcommand("collide", "The paper's grain-grain collision test for one impact condition");
   cmd->add_option("--angle", o->angle_deg, "Impact angle below the horizontal (deg)")->required();
   cmd->add_option("--velocity", o->velocity, "Impact speed of each grain (m/s)")->required();
@@ -262,8 +280,20 @@ const RegisterCommand reg{[](CLI::App& app) {
     cmd->add_option_function<std::string>(
         std::string("--") + option.name, [o, name = std::string(option.name)](const std::string& v) { o->collision_options[name] = v; },
         option.help);
-  cmd->callback([o] { run_collide(*o); });
+  return cmd;
+}
+
+const RegisterCommand reg{[](CLI::App& app) {
+  auto o = std::make_shared<CollideOptions>();
+  add_collide(app, o)->callback([o] { print_collide(*o, collide(*o)); });
 }};
 
 }  // namespace
+
+JsonWork declare_collide(CLI::App& app) {
+  auto o = std::make_shared<CollideOptions>();
+  add_collide(app, o);
+  return [o] { return collide(*o).json; };
+}
+
 }  // namespace cordem::cli

@@ -2,6 +2,7 @@
 // SPDX-FileCopyrightText: cordem developers
 // `cordem grain`: builds the wedge maize grain (or reads a template) and reports its mass properties (docs/grain.md).
 #include "cli/command_registry.hpp"
+#include "cli/commands.hpp"
 #include "core/error.hpp"
 #include "geometry/clump_template.hpp"
 #include "geometry/wedge_grain.hpp"
@@ -74,7 +75,13 @@ geometry::ClumpTemplate build_grain(const GrainArgs& a, geometry::WedgeGrainDims
   }
 }
 
-void run_grain(const GrainArgs& a) {
+// The JSON of --json and the text otherwise.
+struct GrainReport {
+  nlohmann::json json;
+  std::string text;
+};
+
+GrainReport grain_report(const GrainArgs& a) {
   if (!std::isfinite(a.density) || !(a.density > 0))
     throw InputError("", 0, "--density", fmt::format("{} is not a positive density (kg/m^3)", a.density));
   geometry::WedgeGrainDims dims{};
@@ -98,38 +105,34 @@ void run_grain(const GrainArgs& a) {
     written = {(dir / "template.csv").string(), (dir / "grain.vtp").string()};
   }
 
-  if (a.json) {
-    nlohmann::json j;
-    j["name"] = grain.name;
-    j["source"] = a.template_file.empty() ? "wedge_generator" : "template";
-    if (a.template_file.empty()) {
-      j["dims_mm"] = {{"H", dims.height * 1e3},           {"W", dims.lower_width * 1e3},
-                      {"w", dims.upper_width * 1e3},      {"T", dims.lower_thickness * 1e3},
-                      {"t", dims.upper_thickness * 1e3}};
-      j["rmin_m"] = a.rmin_mm * 1e-3;
-    } else {
-      j["template_file"] = a.template_file;
-    }
-    j["spheres"] = grain.radius.size();
-    j["min_radius_m"] = grain.min_radius();
-    j["max_radius_m"] = grain.max_radius();
-    j["volume_m3"] = grain.volume;
-    j["density_kg_m3"] = a.density;
-    j["mass_kg"] = mass;
-    j["principal_moments_kg_m2"] = vec_json(moments);
-    j["bounding_box_m"] = vec_json(box);
-    j["bounding_radius_m"] = grain.bounding_radius;
-    j["input_centroid_m"] = vec_json(grain.input_centroid);
-    const Quat& q = grain.principal_to_input;
-    j["principal_to_input_wxyz"] = {q.w(), q.x(), q.y(), q.z()};
-    j["near_coincident_fraction"] = kNearCoincidentFraction;
-    j["near_coincident_pairs"] = nlohmann::json::array();
-    for (const auto& p : near) j["near_coincident_pairs"].push_back(pair_json(p));
-    j["closest_pair"] = has_pair ? pair_json(closest) : nlohmann::json(nullptr);
-    j["files"] = written;
-    std::fputs((j.dump(2) + "\n").c_str(), stdout);
-    return;
+  nlohmann::json j;
+  j["name"] = grain.name;
+  j["source"] = a.template_file.empty() ? "wedge_generator" : "template";
+  if (a.template_file.empty()) {
+    j["dims_mm"] = {{"H", dims.height * 1e3},           {"W", dims.lower_width * 1e3},
+                    {"w", dims.upper_width * 1e3},      {"T", dims.lower_thickness * 1e3},
+                    {"t", dims.upper_thickness * 1e3}};
+    j["rmin_m"] = a.rmin_mm * 1e-3;
+  } else {
+    j["template_file"] = a.template_file;
   }
+  j["spheres"] = grain.radius.size();
+  j["min_radius_m"] = grain.min_radius();
+  j["max_radius_m"] = grain.max_radius();
+  j["volume_m3"] = grain.volume;
+  j["density_kg_m3"] = a.density;
+  j["mass_kg"] = mass;
+  j["principal_moments_kg_m2"] = vec_json(moments);
+  j["bounding_box_m"] = vec_json(box);
+  j["bounding_radius_m"] = grain.bounding_radius;
+  j["input_centroid_m"] = vec_json(grain.input_centroid);
+  const Quat& q = grain.principal_to_input;
+  j["principal_to_input_wxyz"] = {q.w(), q.x(), q.y(), q.z()};
+  j["near_coincident_fraction"] = kNearCoincidentFraction;
+  j["near_coincident_pairs"] = nlohmann::json::array();
+  for (const auto& p : near) j["near_coincident_pairs"].push_back(pair_json(p));
+  j["closest_pair"] = has_pair ? pair_json(closest) : nlohmann::json(nullptr);
+  j["files"] = written;
   std::string text = fmt::format("{}\n", grain.name);
   text += fmt::format("spheres            {} (radius {:.4g} to {:.4g} mm)\n", grain.radius.size(),
                       grain.min_radius() * 1e3, grain.max_radius() * 1e3);
@@ -148,11 +151,10 @@ void run_grain(const GrainArgs& a) {
     text += fmt::format(" {}-{} ({:.3f})", p.first, p.second, p.ratio);
   if (!near.empty()) text += "\n";
   for (const auto& f : written) text += fmt::format("wrote              {}\n", f);
-  std::fputs(text.c_str(), stdout);
+  return {std::move(j), std::move(text)};
 }
 
-const RegisterCommand kRegister([](CLI::App& app) {
-  auto args = std::make_shared<GrainArgs>();
+CLI::App* add_grain(CLI::App& app, const std::shared_ptr<GrainArgs>& args) {
   const geometry::WedgeGrainDims d = geometry::default_wedge_grain_dims();
   args->height_mm = d.height * 1e3;
   args->lower_width_mm = d.lower_width * 1e3;
@@ -183,8 +185,23 @@ const RegisterCommand kRegister([](CLI::App& app) {
   cmd->add_option("--density", args->density, "Grain density (kg/m^3)")->capture_default_str();
   cmd->add_option("--out", args->out, "Folder for template.csv (principal frame, m) and grain.vtp");
   cmd->add_flag("--json", args->json, "Print the results as one JSON object (SI units)");
-  cmd->callback([args] { run_grain(*args); });
+  return cmd;
+}
+
+const RegisterCommand kRegister([](CLI::App& app) {
+  auto args = std::make_shared<GrainArgs>();
+  add_grain(app, args)->callback([args] {
+    const GrainReport report = grain_report(*args);
+    std::fputs(args->json ? (report.json.dump(2) + "\n").c_str() : report.text.c_str(), stdout);
+  });
 });
 
 }  // namespace
+
+JsonWork declare_grain(CLI::App& app) {
+  auto args = std::make_shared<GrainArgs>();
+  add_grain(app, args);
+  return [args] { return grain_report(*args).json; };
+}
+
 }  // namespace cordem::cli

@@ -2,6 +2,7 @@
 // SPDX-FileCopyrightText: cordem developers
 // `cordem simulate SCENE.toml --out DIR [--set key=value ...]`: runs a scene and writes its outputs.
 #include "cli/command_registry.hpp"
+#include "cli/commands.hpp"
 #include "core/error.hpp"
 #include "scene/recorder.hpp"
 #include "scene/scene.hpp"
@@ -23,7 +24,8 @@ struct SimulateOptions {
   bool quiet = false;
 };
 
-void run_simulate(const SimulateOptions& o) {
+// The run's summary.json.
+nlohmann::json simulate(const SimulateOptions& o) {
   // Everything is validated before the output folder is touched: bad input leaves no partial output.
   scene::Scene s = scene::load_scene(o.scene, o.overrides);
   const auto start = std::chrono::steady_clock::now();
@@ -38,22 +40,33 @@ void run_simulate(const SimulateOptions& o) {
     recorder.after_step(world);
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  recorder.finish(world, wall);
+  nlohmann::json summary = recorder.finish(world, wall);
   if (!o.quiet)
     std::printf("%s\n", fmt::format("simulated {:.6g} s in {} steps of {:.6g} s ({} taken, {} samples, {:.3g} s wall) -> {}",
                                     world.time(), world.steps(), world.config().time_step, world.steps_taken(), recorder.samples(), wall,
                                     o.out).c_str());
+  return summary;
 }
 
-const RegisterCommand reg{[](CLI::App& app) {
-  auto opts = std::make_shared<SimulateOptions>();
+CLI::App* add_simulate(CLI::App& app, const std::shared_ptr<SimulateOptions>& opts) {
   CLI::App* cmd = app.add_subcommand("simulate", "Run a scene file and write time series, VTK, checkpoints and a summary");
   cmd->add_option("scene", opts->scene, "Scene file (TOML, see docs/scene-format.md)")->required();
   cmd->add_option("--out", opts->out, "Output folder")->required();
   cmd->add_option("--set", opts->overrides, "Override a scene value: dotted.key=value (TOML syntax), repeatable");
   cmd->add_flag("--quiet", opts->quiet, "Print nothing on success");
-  cmd->callback([opts] { run_simulate(*opts); });
+  return cmd;
+}
+
+const RegisterCommand reg{[](CLI::App& app) {
+  auto opts = std::make_shared<SimulateOptions>();
+  add_simulate(app, opts)->callback([opts] { simulate(*opts); });
 }};
 
 }  // namespace
+
+JsonWork declare_simulate(CLI::App& app) {
+  auto opts = std::make_shared<SimulateOptions>();
+  add_simulate(app, opts);
+  return [opts] { return simulate(*opts); };
+}
 }  // namespace cordem::cli

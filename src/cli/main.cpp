@@ -10,13 +10,6 @@
 #include <cstdio>
 #include <exception>
 
-namespace cordem::cli {
-std::vector<CommandSetup>& command_registry() {
-  static std::vector<CommandSetup> registry;
-  return registry;
-}
-}  // namespace cordem::cli
-
 int main(int argc, char** argv) {
   CLI::App app{"cordem: DEM calibration of the energetic coefficient of restitution of irregular grains"};
   app.set_version_flag("--version", fmt::format("cordem {} ({})", cordem::kVersion,

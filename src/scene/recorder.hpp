@@ -47,8 +47,8 @@ class Recorder {
   void record(const integrate::World& world);
   /// Earliest time at which after_step() would write anything: a fast-forward may run up to it, not past it.
   double next_event_time() const;
-  /// Renames the time series into place and writes summary.json and the final checkpoint.
-  void finish(const integrate::World& world, double wall_seconds);
+  /// Renames the time series into place and writes summary.json and the final checkpoint; returns the summary.
+  nlohmann::json finish(const integrate::World& world, double wall_seconds);
   std::size_t samples() const { return samples_; }
 
  private:
