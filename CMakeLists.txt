@@ -74,8 +74,6 @@ if(CORDEM_PYTHON)
   if(NOT pybind11_FOUND)
     message(FATAL_ERROR "CORDEM_PYTHON needs pybind11 and the Python headers (Debian: pybind11-dev python3-dev)")
   endif()
-  # The extension links the modules' static libraries, so every object is compiled position-independent.
-  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 endif()
 
 # Git commit for provenance records; empty outside a checkout.

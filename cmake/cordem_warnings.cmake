@@ -16,6 +16,10 @@ function(cordem_module name)
   target_include_directories(cordem_${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(cordem_${name} PUBLIC ${M_DEPS})
   target_compile_features(cordem_${name} PUBLIC cxx_std_20)
+  # The Python module links these static libraries into a shared object.
+  if(CORDEM_PYTHON)
+    set_target_properties(cordem_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  endif()
   cordem_set_warnings(cordem_${name})
 endfunction()
 

@@ -18,6 +18,9 @@ target_link_libraries(cordem_commands PUBLIC cordem_analysis)
 target_link_libraries(cordem_commands PUBLIC cordem_scene)
 target_link_libraries(cordem_commands PUBLIC cordem_geometry cordem_io)
 cordem_set_warnings(cordem_commands)
+if(CORDEM_PYTHON)
+  set_target_properties(cordem_commands PROPERTIES POSITION_INDEPENDENT_CODE ON)  # linked into the Python module
+endif()
 
 add_executable(cordem main.cpp)
 target_link_libraries(cordem PRIVATE cordem_commands)

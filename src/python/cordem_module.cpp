@@ -106,7 +106,7 @@ std::vector<std::string> command_line(const CLI::App& cmd, const std::string& fu
       positional_values[slot] = values(value);
       continue;
     }
-    if (option->get_type_size_max() == 0) {
+    if (option->get_expected_max() == 0) {
       if (!py::isinstance<py::bool_>(value))
         throw py::type_error(fmt::format("{}() argument '{}' is a flag: True or False", function, name));
       if (value.cast<bool>()) flags.push_back("--" + flag);

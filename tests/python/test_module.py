@@ -78,10 +78,12 @@ class Collide(Scratch):
         expected = cli_json("collide", "--angle", 45, "--velocity", 1.2, "--cor", 0.5, "--repeats", 2, "--seed", 7,
                             "--post-window", "0.0015", "--no-fast-forward", "--json")
         assert_same(self, r, expected)
-        self.assertEqual(r["cor"]["energetic"]["valid"] + 0, r["cor"]["energetic"]["valid"])
-        # Fast-forward changes no result, only the number of steps.
+        self.assertEqual(r["input"]["repeats"], 2)
+        self.assertEqual(sorted(r["cor"]["energetic"]), ["mean", "sd", "valid"])
+        # Fast-forward changes no result, only the number of steps (docs/scene-format.md).
         plain = cordem.collide(**{**kwargs, "no_fast_forward": False})
         assert_same(self, plain["cor"], r["cor"])
+        assert_same(self, plain["post"], r["post"])
 
     def test_bad_input_raises_the_command_lines_message(self):
         cases = [
