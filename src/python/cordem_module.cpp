@@ -73,7 +73,9 @@ std::vector<std::string> command_line(const CLI::App& cmd, const std::string& fu
   for (const CLI::Option* o : cmd.get_options()) {
     if (!o->nonpositional() && o->get_positional()) positional.push_back(o);
   }
-  if (args.size() > positional.size())
+  // A last positional that takes many values (analyze's paths) takes the remaining positional arguments too.
+  const bool open_ended = !positional.empty() && positional.back()->get_expected_max() > 1;
+  if (args.size() > positional.size() && !open_ended)
     throw py::type_error(fmt::format("{}() takes {} positional argument(s) but {} were given", function,
                                      positional.size(), args.size()));
   std::vector<std::string> flags;
@@ -87,7 +89,11 @@ std::vector<std::string> command_line(const CLI::App& cmd, const std::string& fu
     }
     return out;
   };
-  for (std::size_t i = 0; i < args.size(); ++i) positional_values[i] = values(args[i]);
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::vector<std::string> v = values(args[i]);
+    auto& slot = positional_values[std::min(i, positional.size() - 1)];
+    slot.insert(slot.end(), v.begin(), v.end());
+  }
   for (const auto& [key, value] : kwargs) {
     const std::string name = py::str(key);
     std::string flag = name;

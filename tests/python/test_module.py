@@ -137,6 +137,9 @@ class Analyze(Scratch):
         r = cordem.analyze(out)
         assert_same(self, r, cli_json("analyze", out, "--json"))
         self.assertEqual(len(r["collisions"]), 1)
+        second = self.dir / "second"
+        cordem.collide(angle=45, velocity=1.2, cor=0.5, out=second)
+        assert_same(self, cordem.analyze(out, second), cli_json("analyze", out, second, "--json"))
         assert_same(self, cordem.analyze(paths=[out], format="cordem", episode_gap=1e-3),
                     cli_json("analyze", out, "--format", "cordem", "--episode-gap", "0.001", "--json"))
         with self.assertRaises(ValueError) as caught:
