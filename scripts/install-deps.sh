@@ -10,7 +10,7 @@ packages=(
   libopenmpi-dev openmpi-bin
   libopencv-dev
   clang-14 libclang-rt-14-dev llvm-14
-  python3 python3-numpy python3-matplotlib
+  python3 python3-numpy python3-matplotlib python3-dev pybind11-dev
   chromium
 )
 for arg in "$@"; do

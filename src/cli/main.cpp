@@ -15,10 +15,6 @@
 #include <string_view>
 
 namespace cordem::cli {
-std::vector<CommandSetup>& command_registry() {
-  static std::vector<CommandSetup> registry;
-  return registry;
-}
 namespace {
 
 std::vector<std::string> long_flags(const CLI::App& app) {
