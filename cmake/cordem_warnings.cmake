@@ -29,5 +29,14 @@ function(cordem_test_binary name)
   target_compile_definitions(${name} PRIVATE
     CORDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     CORDEM_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
+  # gtest_discover_tests splits its PROPERTIES on ';', so a second label became a property name of its own and
+  # was lost (ctest -L physics found nothing). The labels are set instead by a ctest include file that runs
+  # after the discovered tests are defined, on the list discovery leaves in ${name}_TESTS.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_LIST ${name}_TESTS)
+  if(T_LABELS)
+    set(labels_file "${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake")
+    file(WRITE "${labels_file}"
+      "if(${name}_TESTS)\n  set_tests_properties(\${${name}_TESTS} PROPERTIES LABELS \"${T_LABELS}\")\nendif()\n")
+    set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${labels_file}")
+  endif()
 endfunction()

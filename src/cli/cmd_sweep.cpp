@@ -25,9 +25,12 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <memory>
@@ -338,13 +341,35 @@ void run_simulate(const fs::path& scene, const std::vector<std::string>& overrid
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   pid_t pid = 0;
-  if (posix_spawn(&pid, "/proc/self/exe", nullptr, nullptr, argv.data(), environ) != 0)
-    throw std::runtime_error("cannot start cordem simulate");
+  if (const int err = posix_spawn(&pid, "/proc/self/exe", nullptr, nullptr, argv.data(), environ); err != 0)
+    throw std::runtime_error(fmt::format("cannot start cordem simulate for {}: {}", out.string(), std::strerror(err)));
   int status = 0;
-  while (::waitpid(pid, &status, 0) < 0) {
-  }
+  pid_t waited = -1;
+  do {
+    waited = ::waitpid(pid, &status, 0);
+  } while (waited < 0 && errno == EINTR);
+  if (waited < 0)
+    throw std::runtime_error(fmt::format("cordem simulate for {} (pid {}): waitpid failed: {}", out.string(), pid,
+                                         std::strerror(errno)));
+  if (WIFSIGNALED(status))
+    throw std::runtime_error(fmt::format("cordem simulate for {} (pid {}) was killed by signal {} ({})", out.string(),
+                                         pid, WTERMSIG(status), strsignal(WTERMSIG(status))));
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    throw std::runtime_error(fmt::format("cordem simulate {} failed (see its message above)", scene.string()));
+    throw std::runtime_error(fmt::format("cordem simulate {} failed with exit status {} (see its message above)",
+                                         scene.string(), WEXITSTATUS(status)));
+}
+
+// With SIGCHLD ignored (a disposition that survives exec, so a parent can hand it down) the kernel reaps
+// the children itself and waitpid can only fail with ECHILD: the sweep could not tell a point that ran
+// from one that crashed. Its children are its own to reap.
+void reap_own_children() {
+  struct sigaction current {};
+  if (::sigaction(SIGCHLD, nullptr, &current) == 0 && current.sa_handler == SIG_IGN) {
+    struct sigaction dfl {};
+    dfl.sa_handler = SIG_DFL;
+    sigemptyset(&dfl.sa_mask);
+    ::sigaction(SIGCHLD, &dfl, nullptr);
+  }
 }
 
 const nlohmann::json* find_path(const nlohmann::json& j, const std::string& dotted) {
@@ -461,6 +486,7 @@ std::string manifest(const SweepSpec& s) {
 
 void run_sweep(const SweepArgs& a) {
   using namespace cordem::calibrate;
+  reap_own_children();
   const MpiSession session("sweep");
   const int jobs = a.jobs_given ? a.jobs : session.default_jobs();
   if (session.rank() > 0) {

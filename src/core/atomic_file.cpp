@@ -6,6 +6,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -14,6 +15,8 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <mutex>
+#include <set>
 #include <stdexcept>
 #include <vector>
 
@@ -63,34 +66,91 @@ std::size_t remove_stale_temporaries(const std::filesystem::path& dir) {
   return stale.size();
 }
 
-void write_file_atomic(const std::filesystem::path& path, std::string_view content) {
+std::filesystem::path temporary_path_for(const std::filesystem::path& path) {
   static std::atomic<unsigned long> counter{0};
-  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
-  const std::filesystem::path tmp =
-      path.string() + fmt::format("{}{}.{}", kTemporaryMark, static_cast<long>(::getpid()), counter++);
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw std::runtime_error(fmt::format("{}: cannot create: {}", tmp.string(), std::strerror(errno)));
+  return path.string() + fmt::format("{}{}.{}", kTemporaryMark, static_cast<long>(::getpid()), counter++);
+}
+
+void prepare_output_folder(const std::filesystem::path& dir) {
+  static std::mutex mutex;
+  static std::set<std::string> prepared;
+  const std::filesystem::path folder = dir.empty() ? std::filesystem::path(".") : dir;
+  std::filesystem::create_directories(folder);
+  std::error_code ec;
+  const std::filesystem::path key = std::filesystem::weakly_canonical(folder, ec);
+  const std::lock_guard lock(mutex);
+  if (prepared.insert(ec ? folder.string() : key.string()).second) remove_stale_temporaries(folder);
+}
+
+namespace {
+
+void write_all(int fd, std::string_view content, const std::filesystem::path& shown) {
   const char* data = content.data();
   std::size_t left = content.size();
   while (left > 0) {
     const ssize_t n = ::write(fd, data, left);
     if (n < 0) {
       if (errno == EINTR) continue;
-      const int err = errno;
-      ::close(fd);
-      ::unlink(tmp.c_str());
-      throw std::runtime_error(fmt::format("{}: write failed: {}", tmp.string(), std::strerror(err)));
+      throw std::runtime_error(fmt::format("{}: write failed: {}", shown.string(), std::strerror(errno)));
     }
     data += n;
     left -= static_cast<std::size_t>(n);
   }
-  ::fsync(fd);
-  ::close(fd);
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    const int err = errno;
-    ::unlink(tmp.c_str());
-    throw std::runtime_error(fmt::format("{}: rename failed: {}", path.string(), std::strerror(err)));
+  if (::fsync(fd) != 0 && errno != EINVAL)
+    throw std::runtime_error(fmt::format("{}: fsync failed: {}", shown.string(), std::strerror(errno)));
+}
+
+// Closes a descriptor on every path out, and unlinks a named temporary unless it was renamed.
+struct TemporaryGuard {
+  int fd = -1;
+  std::filesystem::path named;
+  ~TemporaryGuard() {
+    if (fd >= 0) ::close(fd);
+    if (!named.empty()) ::unlink(named.c_str());
   }
+};
+
+// The content in an unnamed file of the folder, linked under tmp once complete; false where the file system
+// (or a missing /proc) does not allow it, with nothing created.
+bool write_unnamed_then_link(const std::filesystem::path& folder, const std::filesystem::path& tmp,
+                             std::string_view content, TemporaryGuard& guard) {
+  const int fd = ::open(folder.c_str(), O_TMPFILE | O_WRONLY | O_CLOEXEC, 0644);
+  if (fd < 0) return false;
+  guard.fd = fd;
+  write_all(fd, content, tmp);
+  // An O_TMPFILE file is created with the mode given, without the umask; a named one gets the umask.
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  ::fchmod(fd, 0644 & ~mask);
+  const std::string self = fmt::format("/proc/self/fd/{}", fd);
+  if (::linkat(AT_FDCWD, self.c_str(), AT_FDCWD, tmp.c_str(), AT_SYMLINK_FOLLOW) != 0) {
+    ::close(fd);
+    guard.fd = -1;
+    return false;
+  }
+  guard.named = tmp;
+  return true;
+}
+
+}  // namespace
+
+void write_file_atomic(const std::filesystem::path& path, std::string_view content) {
+  const std::filesystem::path folder = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
+  prepare_output_folder(folder);
+  const std::filesystem::path tmp = temporary_path_for(path);
+  TemporaryGuard guard;
+  if (!write_unnamed_then_link(folder, tmp, content, guard)) {
+    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd < 0) throw std::runtime_error(fmt::format("{}: cannot create: {}", tmp.string(), std::strerror(errno)));
+    guard.fd = fd;
+    guard.named = tmp;
+    write_all(fd, content, tmp);
+  }
+  ::close(guard.fd);
+  guard.fd = -1;
+  if (::rename(tmp.c_str(), path.c_str()) != 0)
+    throw std::runtime_error(fmt::format("{}: rename failed: {}", path.string(), std::strerror(errno)));
+  guard.named.clear();
 }
 
 void AtomicTextFile::commit() { write_file_atomic(path_, buffer_.str()); }

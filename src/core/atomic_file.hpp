@@ -13,8 +13,19 @@
 
 namespace cordem {
 
-/// Writes content to path atomically; throws std::runtime_error on I/O failure.
+/// Writes content to path atomically; throws std::runtime_error on I/O failure. The content is written to an
+/// unnamed file (O_TMPFILE) that only gets its temporary name, NAME.tmp.PID.N, just before the rename, so a kill
+/// while it is written leaves nothing; where the file system has no unnamed files it is written under that name.
+/// The first write of a process into a folder removes the temporaries that killed writers left there
+/// (prepare_output_folder), so no command leaves them behind for long.
 void write_file_atomic(const std::filesystem::path& path, std::string_view content);
+
+/// A unique temporary name beside path for this process: NAME.tmp.PID.N.
+std::filesystem::path temporary_path_for(const std::filesystem::path& path);
+
+/// Creates dir if needed and, the first time this process writes into it, removes its stale temporaries
+/// (remove_stale_temporaries). Every writer of output files calls it before writing into a folder.
+void prepare_output_folder(const std::filesystem::path& dir);
 
 /// Removes the temporaries that write_file_atomic left in dir (not its subfolders) when its process was
 /// killed: names NAME.tmp.PID.N whose process no longer exists. A living process's temporaries stay, as

@@ -97,7 +97,8 @@ struct Recorder::OpenFile {
   std::filesystem::path temp_path;
   std::ofstream out;
   OpenFile(const std::filesystem::path& path, const std::string& header)
-      : final_path(path), temp_path(path.string() + ".tmp.partial") {
+      : final_path(path), temp_path(temporary_path_for(path)) {
+    prepare_output_folder(path.has_parent_path() ? path.parent_path() : std::filesystem::path("."));
     out.open(temp_path, std::ios::binary | std::ios::trunc);
     if (!out) throw std::runtime_error(fmt::format("{}: cannot create", temp_path.string()));
     out << header << '\n';

@@ -45,8 +45,44 @@ TEST(Bootstrap, PercentileIntervalUsesType7Quantiles) {
   EXPECT_DOUBLE_EQ(ci.high, 95.0);
 }
 
+// The offsets affine_points gives its repeats (the same draws from the same seed).
+std::vector<double> repeat_offsets(double sd, int repeats, std::uint64_t seed) {
+  Rng rng(seed);
+  std::vector<double> offset;
+  for (int r = 0; r < repeats; ++r) offset.push_back(sd * rng.normal());
+  return offset;
+}
+
+TEST(Bootstrap, IntervalIsThePercentileIntervalOfTheResampledRootsComputedInClosedForm) {
+  // For F_r(e) = fixed + slope (e - fixed) + z_r, the resampled mean is affine too, so its fixed point is exact:
+  // e*_b = fixed + mean_{i in b}(z_i) / (1 - slope). Both methods fit the resampled means exactly (a quadratic
+  // or a line through affine data), so each resample's root must equal e*_b up to the rounding of the fit:
+  // the normal equations of a quadratic on inputs in [0.40, 0.54] have a condition number near 1e6, which
+  // turns 1e-16 relative rounding into about 1e-10 in the root; 1e-9 leaves a margin of 10.
+  constexpr double fixed = 0.47, slope = 0.3, sd = 0.02;
+  constexpr int repeats = 10, resamples = 500;
+  constexpr std::uint64_t seed = 11;
+  const auto points = affine_points(fixed, slope, sd, repeats, 7, 6);
+  const auto offset = repeat_offsets(sd, repeats, 7);
+  std::vector<double> roots;
+  for (const auto& idx : draw_resamples(repeats, resamples, seed)) {
+    double sum = 0;
+    for (int i : idx) sum += offset[static_cast<std::size_t>(i)];
+    roots.push_back(fixed + sum / static_cast<double>(idx.size()) / (1 - slope));
+  }
+  const BootstrapInterval expected = percentile_interval(roots, resamples, 0, 0.95);
+  for (bool sweep : {true, false}) {
+    const auto ci = sweep ? bootstrap_sweep(points, fixed, resamples, seed) : bootstrap_points(points, fixed, resamples, seed);
+    EXPECT_EQ(ci.failed, 0);
+    EXPECT_EQ(ci.resamples, resamples);
+    EXPECT_NEAR(ci.low, expected.low, 1e-9) << sweep;
+    EXPECT_NEAR(ci.high, expected.high, 1e-9) << sweep;
+  }
+}
+
 TEST(Bootstrap, IntervalScalesWithTheRepeatNoise) {
-  // Root of the mean: e* = fixed + mean(offset) / (1 - slope); its spread ~ sd / sqrt(R) / 0.7.
+  // The offsets scale with sd and everything else is affine in them, so the interval about the fixed point
+  // scales exactly: sd 0.02 gives ten times the interval of sd 0.002 (same seeds), up to rounding (as above).
   for (bool sweep : {true, false}) {
     const auto quiet = affine_points(0.47, 0.3, 0.002, 10, 7, 6);
     const auto loud = affine_points(0.47, 0.3, 0.02, 10, 7, 6);
@@ -56,9 +92,8 @@ TEST(Bootstrap, IntervalScalesWithTheRepeatNoise) {
     const auto q = ci(quiet, 0.47), l = ci(loud, 0.47);
     EXPECT_EQ(q.failed, 0);
     EXPECT_EQ(q.resamples, 500);
-    EXPECT_GT(l.high - l.low, 5.0 * (q.high - q.low));
-    const double expected_width = 2 * 1.96 * 0.02 / std::sqrt(10.0) / 0.7;
-    EXPECT_NEAR(l.high - l.low, expected_width, 0.6 * expected_width);
+    EXPECT_NEAR(l.low - 0.47, 10.0 * (q.low - 0.47), 1e-8) << sweep;
+    EXPECT_NEAR(l.high - 0.47, 10.0 * (q.high - 0.47), 1e-8) << sweep;
     EXPECT_EQ(ci(loud, 0.47).low, l.low);  // deterministic
   }
 }

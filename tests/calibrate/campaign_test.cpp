@@ -2,6 +2,7 @@
 // SPDX-FileCopyrightText: cordem developers
 // Both methods against synthetic forward models with known fixed points, and the runner's files.
 #include "calibrate/campaign.hpp"
+#include "core/error.hpp"
 #include "calibrate/synthetic_model.hpp"
 #include "io/csv.hpp"
 #include "support/run_command.hpp"
@@ -466,6 +467,29 @@ TEST(CampaignRunner, SecondRunTakesEverythingFromTheJournalAndWritesTheSameFiles
   EXPECT_EQ(testing::slurp(dir / "summary.json"), summary);
   for (const char* f : {"calibration.csv", "trace.csv", "input_vs_calculated.csv", "report.md", "timing.json"})
     EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+}
+
+// The calibration library alone (this binary, without the command line's DEM registration) has no DEM model:
+// the default model is then a clear refusal that names it, not an unknown-model input error.
+TEST(ForwardModels, TheDefaultModelWithoutTheDemRegistrationSaysTheDemModelIsMissing) {
+  ASSERT_FALSE(has_forward_model(kDemModelName));
+  try {
+    make_forward_model(kDemModelName, {});
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    ADD_FAILURE() << "an input error: " << e.what();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("the DEM forward model (the collision test) is not available"),
+              std::string::npos)
+        << e.what();
+  }
+  // Once registered, the same name builds that model.
+  register_forward_model(kDemModelName, [](const ModelContext&) {
+    return make_forward_model("synthetic-affine:fixed=0.47,slope=0.3", {});
+  });
+  EXPECT_TRUE(has_forward_model(kDemModelName));
+  EXPECT_EQ(make_forward_model(kDemModelName, {}).identity,
+            make_forward_model("synthetic-affine:fixed=0.47,slope=0.3", {}).identity);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 namespace cordem::calibrate {
 namespace {
@@ -42,9 +43,46 @@ TEST(QuadraticFit, RecoversKnownCoefficientsWithinTheirStandardErrors) {
     EXPECT_GT(fit.standard_error[k], 0.0);
     EXPECT_LE(std::abs(fit.k[k] - truth[k]), 2.0 * fit.standard_error[k]) << "k" << i;
   }
-  EXPECT_GT(fit.r_squared, 0.5);
-  EXPECT_LT(fit.r_squared, 1.0);
-  EXPECT_NEAR(fit.residual_sd, 0.004, 0.0015);
+  // r^2 and the residual SD from the residual sum of squares, computed here independently: the least-squares
+  // quadratic through (x, y) in long double by Gram-Schmidt on 1, e, e^2 (no normal equations).
+  const std::size_t n = x.size();
+  std::vector<std::vector<long double>> basis;
+  for (int power = 0; power < 3; ++power) {
+    std::vector<long double> v(n);
+    for (std::size_t i = 0; i < n; ++i) v[i] = std::pow(static_cast<long double>(x[i]), power);
+    for (const auto& u : basis) {
+      long double dot = 0;
+      for (std::size_t i = 0; i < n; ++i) dot += u[i] * v[i];
+      for (std::size_t i = 0; i < n; ++i) v[i] -= dot * u[i];
+    }
+    long double norm = 0;
+    for (long double c : v) norm += c * c;
+    for (long double& c : v) c /= std::sqrt(norm);
+    basis.push_back(v);
+  }
+  std::vector<long double> residual(y.begin(), y.end());
+  for (const auto& u : basis) {
+    long double dot = 0;
+    for (std::size_t i = 0; i < n; ++i) dot += u[i] * residual[i];
+    for (std::size_t i = 0; i < n; ++i) residual[i] -= dot * u[i];
+  }
+  long double ss_res = 0, mean = 0, ss_tot = 0;
+  for (long double r : residual) ss_res += r * r;
+  for (double v : y) mean += v;
+  mean /= static_cast<long double>(n);
+  for (double v : y) ss_tot += (v - mean) * (v - mean);
+  // The fit is on double data with a condition number near 1e6: 1e-9 relative is far above its rounding.
+  EXPECT_NEAR(fit.r_squared, static_cast<double>(1 - ss_res / ss_tot), 1e-9);
+  const double dof = static_cast<double>(n) - 3;
+  EXPECT_NEAR(fit.residual_sd, static_cast<double>(std::sqrt(ss_res / dof)), 1e-9 * 0.004);
+  // And against the noise put in: SS_res / sigma^2 is chi-square with 38 degrees of freedom, whose 0.1 % and
+  // 99.9 % quantiles (Wilson-Hilferty: k (1 - 2/(9k) +- z sqrt(2/(9k)))^3, z = 3.09) bound residual_sd / sigma.
+  const auto chi2_quantile = [dof](double z) {
+    const double a = 2.0 / (9.0 * dof);
+    return dof * std::pow(1 - a + z * std::sqrt(a), 3);
+  };
+  EXPECT_GT(fit.residual_sd, 0.004 * std::sqrt(chi2_quantile(-3.09) / dof));
+  EXPECT_LT(fit.residual_sd, 0.004 * std::sqrt(chi2_quantile(3.09) / dof));
 }
 
 TEST(QuadraticFit, StandardErrorsHaveNominalCoverage) {

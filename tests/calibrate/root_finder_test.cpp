@@ -87,7 +87,25 @@ TEST(RobustRootFinder, StopsEarlyWhenTheBracketIsBelowTheRootsNoise) {
   ASSERT_EQ(b.status, CalibrationStatus::ok) << b.message;
   EXPECT_LT(noisy_calls, quiet_calls);
   EXPECT_NE(b.message.find("standard error"), std::string::npos) << b.message;
-  EXPECT_NEAR(b.value, a.value, b.bracket.width());
+  // The root, independently: g is continuous and changes sign on the start bracket; 200 bisections reach the
+  // last bit. g'(e) = -0.6 + 6 cos(20 e).
+  const auto g = [](double e) { return 0.6 * (0.47 - e) + 0.3 * std::sin(20 * e); };
+  double lo = 0.3285, hi = 0.5475;
+  ASSERT_LT(g(lo) * g(hi), 0.0);  // one root inside: g rises to e = 0.39, then falls through zero once
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (g(mid) > 0) == (g(lo) > 0) ? lo = mid : hi = mid;
+  }
+  const double root = 0.5 * (lo + hi), slope = -0.6 + 6 * std::cos(20 * root);
+  // Without noise the bracket closes to the tolerance around the root.
+  EXPECT_NEAR(a.value, root, o.tolerance);
+  // With it, the solver stops once half the bracket is below noise_fraction of the root's standard error
+  // SE / |slope| (root_finder.hpp), and both the root and the value lie inside that bracket, so they differ by
+  // less than its width, 2 noise_fraction SE / |slope|. The slope the solver uses is a secant across the
+  // bracket, within max|g''| = 120 times its width (< 0.0015) of g'(root) = -6.6, i.e. within 3 %: a factor
+  // 1.1 covers it.
+  EXPECT_TRUE(b.bracket.contains(root)) << root;
+  EXPECT_NEAR(b.value, root, 1.1 * 2 * o.noise_fraction * 0.02 / std::abs(slope));
 }
 
 TEST(RobustRootFinder, ReportsNotConvergedWhenTheBudgetRunsOut) {

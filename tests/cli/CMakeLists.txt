@@ -24,6 +24,16 @@ cordem_test_binary(cordem_cli_reliability_tests
   DEPS cordem_core nlohmann_json::nlohmann_json
   LABELS cli)
 add_dependencies(cordem_cli_reliability_tests cordem)
+# Preloaded by the kill tests to SIGKILL cordem at a chosen write. Not sanitized: a preloaded library must not
+# bring a sanitizer runtime of its own ahead of the program's.
+add_library(cordem_test_kill_at_rename MODULE ${PROJECT_SOURCE_DIR}/tests/support/kill_at_rename.cpp)
+target_link_libraries(cordem_test_kill_at_rename PRIVATE ${CMAKE_DL_LIBS})
+target_compile_options(cordem_test_kill_at_rename PRIVATE -fno-sanitize=all)
+target_link_options(cordem_test_kill_at_rename PRIVATE -fno-sanitize=all)
+cordem_set_warnings(cordem_test_kill_at_rename)
+add_dependencies(cordem_cli_reliability_tests cordem_test_kill_at_rename)
+target_compile_definitions(cordem_cli_reliability_tests PRIVATE
+  CORDEM_KILL_AT_RENAME_LIBRARY="$<TARGET_FILE:cordem_test_kill_at_rename>")
 cordem_test_binary(cordem_cli_sweep_tests
   SOURCES sweep_test.cpp
   DEPS cordem_core nlohmann_json::nlohmann_json fmt::fmt

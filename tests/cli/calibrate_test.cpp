@@ -57,20 +57,16 @@ void expect_identical_outputs(const fs::path& a, const fs::path& b) {
 
 nlohmann::json timing(const fs::path& out) { return nlohmann::json::parse(slurp(out / "timing.json")); }
 
-TEST(CalibrateCli, DefaultModelNeedsTheDemModelAndSaysSo) {
+// The command line always registers the DEM collision test as the default model (the library's refusal without it
+// is ForwardModels.TheDefaultModelWithoutTheDemRegistrationSaysTheDemModelIsMissing).
+TEST(CalibrateCli, ListsTheDemModelBesideTheSyntheticOnes) {
   const auto models = run_cordem("calibrate --list-models");
   ASSERT_EQ(models.exit_code, 0) << models.err;
-  EXPECT_NE(models.out.find("synthetic-affine"), std::string::npos);
-  if (models.out.find("dem\n") != std::string::npos) GTEST_SKIP() << "the DEM forward model is registered";
-  const auto dir = scratch_dir("CalibrateCli.NoDem");
-  const auto r = run_cordem("calibrate --progress none --out " + (dir / "out").string());
-  EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.err.find("the DEM forward model (the collision test) is not available"), std::string::npos) << r.err;
+  EXPECT_NE(models.out.find("dem\n"), std::string::npos) << models.out;
+  EXPECT_NE(models.out.find("synthetic-affine"), std::string::npos) << models.out;
 }
 
 TEST(CalibrateCli, DemDampingRuleEntersTheModelIdentityAndTheTrace) {
-  const auto models = run_cordem("calibrate --list-models");
-  if (models.out.find("dem\n") == std::string::npos) GTEST_SKIP() << "the DEM forward model is not registered";
   const auto dir = scratch_dir("CalibrateCli.DemDamping");
   const auto c = write(dir / "conditions.csv",
                        "impact_angle_deg,impact_velocity_m_s,kinematic_cor_mean,kinematic_cor_stdev\n60,0.9,0.438,0.039\n");

@@ -9,11 +9,13 @@
 #include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <cstdlib>
 #include <csignal>
 #include <fstream>
 #include <functional>
 #include <string>
 #include <map>
+#include <random>
 #include <thread>
 
 namespace cordem::testing {
@@ -116,71 +118,105 @@ long journal_entries(const fs::path& out) {
   return n;
 }
 
-TEST(KillAndResume, CampaignKilledAtManyPointsEndsByteIdenticalAndNeverLeavesAPartialFile) {
+const char* const kKillConditions =
+    "impact_angle_deg,impact_velocity_m_s,kinematic_cor_mean,kinematic_cor_stdev\n"
+    "60,0.9,0.438,0.039\n40,0.9,0.304,0.032\n";
+
+void expect_no_temporary_left(const fs::path& out, const std::string& when) {
+  for (const auto& e : fs::recursive_directory_iterator(out))
+    EXPECT_FALSE(is_temporary(e.path())) << when << ": left behind: " << e.path();
+}
+
+TEST(KillAndResume, CampaignKilledAtTwentyRandomPointsResumesByteIdenticalWithNoTemporaryLeft) {
   const auto dir = scratch_dir("KillAndResume.Campaign");
-  const auto conditions = write(dir / "conditions.csv",
-                                "impact_angle_deg,impact_velocity_m_s,kinematic_cor_mean,kinematic_cor_stdev\n"
-                                "60,0.9,0.438,0.039\n40,0.9,0.304,0.032\n");
+  const auto conditions = write(dir / "conditions.csv", kKillConditions);
   // delay_ms makes each simulation last long enough for the kills to land part-way; it is not in the results.
   const std::string model = "synthetic-quadratic:noise=0.01,delay_ms=25";
   const std::string extra = "--repeats 3";
+  const auto started = std::chrono::steady_clock::now();
   const auto done = run_cordem(campaign(conditions, model, dir / "reference", 2, extra));
+  const auto uninterrupted = std::chrono::steady_clock::now() - started;
   ASSERT_EQ(done.exit_code, 0) << done.err;
   const auto reference = final_files(dir / "reference");
   const long total = nlohmann::json::parse(reference.at(kTiming))["simulations_run"].get<long>();
   ASSERT_EQ(total, 39);  // as CalibrateCli.KilledCampaignResumes...: 60 deg verifies, 40 deg is diagnosed
 
-  // Each kill point is a condition on what the running campaign has written so far.
+  // Twenty runs, each SIGKILLed after a random time (a fixed seed: the same points on every run of the test)
+  // between its start and a third of the uninterrupted run's time: each run gets a part of the way further,
+  // so the kills fall in the first simulations, the middle, the final writes and the resumes of a finished
+  // campaign (which write every output again).
   const fs::path out = dir / "killed";
-  struct KillPoint {
-    std::string name;
-    std::function<bool()> reached;
-  };
-  const auto entries_at_least = [&](long n) { return [&out, n] { return journal_entries(out) >= n; }; };
-  const std::vector<KillPoint> kill_points = {
-      {"the first journal entry", entries_at_least(1)},
-      {"2 entries", entries_at_least(2)},
-      {"8 entries", entries_at_least(8)},
-      {"17 entries", entries_at_least(17)},
-      {"26 entries", entries_at_least(26)},
-      {"32 entries", entries_at_least(32)},
-      {"the first final output", [&] { return fs::exists(out / "calibration.csv"); }},
-  };
+  std::mt19937_64 random(20261220);
+  std::uniform_int_distribution<long> delay_us(
+      0, std::chrono::duration_cast<std::chrono::microseconds>(uninterrupted).count() / 3);
   int killed_running = 0;
   pid_t last_pid = 0;
-  for (const KillPoint& point : kill_points) {
+  for (int kill = 0; kill < 20; ++kill) {
+    const long delay = delay_us(random);
     const pid_t pid = spawn_cordem(campaign(conditions, model, out, 2, extra));
     last_pid = pid;
     ASSERT_GT(pid, 0);
     int status = 0;
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-    bool exited = false;
-    while (!point.reached() && std::chrono::steady_clock::now() < deadline) {
-      if (::waitpid(pid, &status, WNOHANG) == pid) {
-        exited = true;
-        break;
-      }
-      std::this_thread::sleep_for(std::chrono::microseconds(500));
-    }
-    if (!exited) {
+    std::this_thread::sleep_for(std::chrono::microseconds(delay));
+    if (::waitpid(pid, &status, WNOHANG) != pid) {
       ::kill(pid, SIGKILL);
       ::waitpid(pid, &status, 0);
     }
     if (WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) ++killed_running;
-    expect_no_partial_file(out, reference, "killed at " + point.name);
+    expect_no_partial_file(out, reference, "kill " + std::to_string(kill) + " after " + std::to_string(delay) + " us");
   }
-  // The points before the outputs are written fall inside the simulations, whatever the machine's speed.
-  EXPECT_GE(killed_running, 5);
+  // Each delay is shorter than the whole campaign, so most runs are still going when they are killed.
+  EXPECT_GE(killed_running, 15);
 
   // A kill inside write_file_atomic leaves a temporary beside the outputs; whether one of the kills
-  // above did depends on timing, so one is planted under the PID of the last, reaped, run.
+  // above did depends on timing (KillAndResume.KilledAtEveryWrite... does it for every write), so one is
+  // planted under the PID of the last, reaped, run.
   const fs::path planted = out / ("calibration.csv.tmp." + std::to_string(last_pid) + ".0");
   std::ofstream(planted) << "partial";
   const auto resumed = run_cordem(campaign(conditions, model, out, 2, extra));
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
   expect_same_results(reference, final_files(out), "after the last resume");
-  for (const auto& e : fs::recursive_directory_iterator(out))
-    EXPECT_FALSE(is_temporary(e.path())) << "left behind: " << e.path();
+  expect_no_temporary_left(out, "after the last resume");
+}
+
+// Every write of a campaign (journal manifest and entries, outputs, timing) is killed once, by a preloaded rename
+// (tests/support/kill_at_rename.cpp): just before it publishes its temporary, and just after. Each killed run
+// leaves only whole files under final names, and the next start resumes to the uninterrupted bytes with no
+// temporary left anywhere in the folder.
+TEST(KillAndResume, KilledAtEveryWriteTheCampaignResumesByteIdenticalWithNoTemporaryLeft) {
+  const auto dir = scratch_dir("KillAndResume.EveryWrite");
+  const auto conditions = write(dir / "conditions.csv", kKillConditions);
+  const std::string model = "synthetic-quadratic:noise=0.01";
+  const std::string args = campaign(conditions, model, dir / "out", 1, "--repeats 3");
+  ASSERT_EQ(run_cordem(campaign(conditions, model, dir / "reference", 1, "--repeats 3")).exit_code, 0);
+  const auto reference = final_files(dir / "reference");
+  // A sanitizer runtime wants to be the first library; the preloaded one is not sanitized and only wraps rename.
+  const char* asan = std::getenv("ASAN_OPTIONS");
+  const std::string preload = "LD_PRELOAD=" + std::string(CORDEM_KILL_AT_RENAME_LIBRARY) + " ASAN_OPTIONS='" +
+                              (asan ? std::string(asan) + ":" : std::string()) + "verify_asan_link_order=0' ";
+  for (const std::string when : {"before", "after"}) {
+    long writes = 0;
+    for (long n = 1;; ++n) {
+      ASSERT_LT(n, 1000) << "the campaign never ran to the end";
+      fs::remove_all(dir / "out");
+      const std::string what = "killed " + when + " write " + std::to_string(n);
+      const auto killed = run_shell(preload + "CORDEM_TEST_KILL_WHEN=" + when + " CORDEM_TEST_KILL_AT_RENAME=" +
+                                    std::to_string(n) + " " + cordem_binary().string() + " " + args);
+      if (killed.exit_code == 0) {  // fewer than n writes: every one has been killed
+        writes = n - 1;
+        break;
+      }
+      ASSERT_EQ(killed.exit_code, 128 + SIGKILL) << what << ": " << killed.err;
+      expect_no_partial_file(dir / "out", reference, what);
+      const auto resumed = run_cordem(args);
+      ASSERT_EQ(resumed.exit_code, 0) << what << ": " << resumed.err;
+      expect_same_results(reference, final_files(dir / "out"), what + ", resumed");
+      expect_no_temporary_left(dir / "out", what + ", resumed");
+      if (::testing::Test::HasFailure()) return;
+    }
+    // Manifest, one journal entry per simulation, the outputs and timing.json, at least once each.
+    EXPECT_GE(writes, static_cast<long>(reference.size())) << when;
+  }
 }
 
 }  // namespace

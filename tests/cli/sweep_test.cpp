@@ -193,5 +193,57 @@ TEST(SweepCli, DampingRuleIsASweepParameterWithItsOwnColumns) {
   EXPECT_NEAR(last(shared), 1.0, 0.05) << shared;
 }
 
+// A scene sweep of sphere_on_plane.toml over its duration: one simulate child per point.
+fs::path scene_spec(const fs::path& dir, const std::vector<double>& durations) {
+  std::string text = "[sweep]\ntarget = \"scene\"\n[scene]\nfile = \"" +
+                     (source_dir() / "examples/sphere_on_plane.toml").string() + "\"\ncollect = [\"end_time\", \"steps\"]\n";
+  for (double d : durations) text += fmt::format("[[points]]\n\"simulation.duration\" = {}\n", d);
+  return write(dir / "spec.toml", text);
+}
+
+TEST(SweepCli, AChildKilledByASignalIsReportedWithItsSignal) {
+  const auto dir = scratch_dir("SweepCli.KilledChild");
+  // 10 s of simulated time at 2 us steps: minutes of work, so the child is still running when it is killed.
+  const auto spec = scene_spec(dir, {10.0});
+  const pid_t sweep = spawn_cordem_logged("sweep " + spec.string() + " --progress none --jobs 1 --out " +
+                                              (dir / "out").string(),
+                                          dir / "stderr.txt");
+  ASSERT_GT(sweep, 0);
+  std::vector<pid_t> children;
+  for (int i = 0; i < 3000 && children.empty(); ++i) {
+    children = children_of(sweep);
+    if (children.empty()) ::usleep(10000);
+  }
+  ASSERT_EQ(children.size(), 1u) << "no simulate child appeared within 30 s";
+  ASSERT_EQ(::kill(children.front(), SIGKILL), 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(sweep, &status, 0), sweep);
+  ASSERT_TRUE(WIFEXITED(status)) << "the sweep itself died";
+  EXPECT_NE(WEXITSTATUS(status), 0);
+  const std::string err = slurp(dir / "stderr.txt");
+  EXPECT_NE(err.find(fmt::format("(pid {}) was killed by signal {}", children.front(), SIGKILL)), std::string::npos)
+      << err;
+  EXPECT_FALSE(fs::exists(dir / "out" / "sweep.csv"));
+}
+
+// Started with SIGCHLD ignored, waitpid could only fail (ECHILD) and the old wait loop spun for ever; the sweep
+// reaps its own children and gets each point's result.
+TEST(SweepCli, SceneSweepStartedWithSigchldIgnoredStillReapsItsChildren) {
+  const auto dir = scratch_dir("SweepCli.IgnoredSigchld");
+  const auto spec = scene_spec(dir, {0.002, 0.004});
+  const pid_t sweep = spawn_cordem_logged("sweep " + spec.string() + " --progress none --jobs 2 --out " +
+                                              (dir / "out").string(),
+                                          dir / "stderr.txt", true);
+  int status = 0;
+  ASSERT_EQ(::waitpid(sweep, &status, 0), sweep);
+  ASSERT_TRUE(WIFEXITED(status));
+  ASSERT_EQ(WEXITSTATUS(status), 0) << slurp(dir / "stderr.txt");
+  const Table t = read_table(dir / "out" / "sweep.csv");
+  ASSERT_EQ(t.rows.size(), 2u);
+  const double dt = 2e-6;  // examples/sphere_on_plane.toml
+  for (std::size_t i = 0; i < 2; ++i)
+    EXPECT_EQ(t.number(i, "steps"), std::round(t.number(i, "simulation.duration") / dt));
+}
+
 }  // namespace
 }  // namespace cordem::testing

@@ -14,5 +14,5 @@ cordem_test_binary(cordem_camera_tests
 cordem_test_binary(cordem_collision_tests
   SOURCES collision_test_test.cpp
   DEPS cordem_scene cordem_calibrate
-  LABELS slow)
+  LABELS slow physics)
 add_dependencies(cordem_collision_tests cordem)

@@ -8,11 +8,13 @@
 #include <unistd.h>
 
 #include <array>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 #include <sys/wait.h>
 
 namespace cordem::testing {
@@ -75,6 +77,42 @@ inline pid_t spawn_cordem(const std::string& args) {
     ::_exit(127);
   }
   return pid;
+}
+
+/// Starts cordem in the background with stderr to `err_path` (stdout discarded); with ignore_sigchld the
+/// process starts with SIGCHLD ignored, a disposition exec keeps. Reap it with waitpid.
+inline pid_t spawn_cordem_logged(const std::string& args, const std::filesystem::path& err_path,
+                                 bool ignore_sigchld = false) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    if (ignore_sigchld) ::signal(SIGCHLD, SIG_IGN);
+    const int null = ::open("/dev/null", O_WRONLY);
+    const int err = ::open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::dup2(null, 1);
+    ::dup2(err, 2);
+    const std::string cmd = "exec " + cordem_binary().string() + " " + args;
+    ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  return pid;
+}
+
+/// The PIDs of the living children of `parent` (from /proc/PID/stat: the field after the state is the ppid).
+inline std::vector<pid_t> children_of(pid_t parent) {
+  std::vector<pid_t> out;
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator("/proc", ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.empty() || name.find_first_not_of("0123456789") != std::string::npos) continue;
+    const std::string stat = slurp(entry.path() / "stat");
+    const auto close = stat.rfind(')');
+    if (close == std::string::npos) continue;
+    std::istringstream rest(stat.substr(close + 1));
+    std::string state;
+    long ppid = 0;
+    if (rest >> state >> ppid && ppid == parent && state != "Z") out.push_back(static_cast<pid_t>(std::stol(name)));
+  }
+  return out;
 }
 
 /// The PID of a process that has exited and been reaped: what a killed writer's temporaries carry.
