@@ -6,7 +6,6 @@
 
 #include <fcntl.h>
 #include <signal.h>
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -118,10 +117,6 @@ bool write_unnamed_then_link(const std::filesystem::path& folder, const std::fil
   if (fd < 0) return false;
   guard.fd = fd;
   write_all(fd, content, tmp);
-  // An O_TMPFILE file is created with the mode given, without the umask; a named one gets the umask.
-  const mode_t mask = ::umask(0);
-  ::umask(mask);
-  ::fchmod(fd, 0644 & ~mask);
   const std::string self = fmt::format("/proc/self/fd/{}", fd);
   if (::linkat(AT_FDCWD, self.c_str(), AT_FDCWD, tmp.c_str(), AT_SYMLINK_FOLLOW) != 0) {
     ::close(fd);

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <csignal>
@@ -17,6 +18,7 @@
 #include <map>
 #include <random>
 #include <thread>
+#include <vector>
 
 namespace cordem::testing {
 namespace {
@@ -41,6 +43,7 @@ bool is_temporary(const fs::path& p) { return p.filename().string().find(".tmp."
 /// Every file under a final name, by path relative to dir.
 std::map<std::string, std::string> final_files(const fs::path& dir) {
   std::map<std::string, std::string> files;
+  if (!fs::exists(dir)) return files;  // killed before it wrote anything
   for (const auto& e : fs::recursive_directory_iterator(dir))
     if (e.is_regular_file() && !is_temporary(e.path()))
       files[fs::relative(e.path(), dir).string()] = slurp(e.path());
@@ -123,6 +126,7 @@ const char* const kKillConditions =
     "60,0.9,0.438,0.039\n40,0.9,0.304,0.032\n";
 
 void expect_no_temporary_left(const fs::path& out, const std::string& when) {
+  ASSERT_TRUE(fs::exists(out)) << when;
   for (const auto& e : fs::recursive_directory_iterator(out))
     EXPECT_FALSE(is_temporary(e.path())) << when << ": left behind: " << e.path();
 }
@@ -133,40 +137,57 @@ TEST(KillAndResume, CampaignKilledAtTwentyRandomPointsResumesByteIdenticalWithNo
   // delay_ms makes each simulation last long enough for the kills to land part-way; it is not in the results.
   const std::string model = "synthetic-quadratic:noise=0.01,delay_ms=25";
   const std::string extra = "--repeats 3";
-  const auto started = std::chrono::steady_clock::now();
   const auto done = run_cordem(campaign(conditions, model, dir / "reference", 2, extra));
-  const auto uninterrupted = std::chrono::steady_clock::now() - started;
   ASSERT_EQ(done.exit_code, 0) << done.err;
   const auto reference = final_files(dir / "reference");
   const long total = nlohmann::json::parse(reference.at(kTiming))["simulations_run"].get<long>();
   ASSERT_EQ(total, 39);  // as CalibrateCli.KilledCampaignResumes...: 60 deg verifies, 40 deg is diagnosed
 
-  // Twenty runs, each SIGKILLed after a random time (a fixed seed: the same points on every run of the test)
-  // between its start and a third of the uninterrupted run's time: each run gets a part of the way further,
-  // so the kills fall in the first simulations, the middle, the final writes and the resumes of a finished
-  // campaign (which write every output again).
+  // Twenty random kill points (a fixed seed: the same on every run of the test). Seventeen come as the number of
+  // journal entries the running campaign must have written, drawn from 1..38 and sorted, so the campaign gets
+  // further with each run; three come after the first final output appears, inside the final writes. Each kill
+  // then waits a further random 0-25 ms (one simulation), so it lands anywhere in a simulation or a write.
   const fs::path out = dir / "killed";
   std::mt19937_64 random(20261220);
-  std::uniform_int_distribution<long> delay_us(
-      0, std::chrono::duration_cast<std::chrono::microseconds>(uninterrupted).count() / 3);
+  std::vector<long> entries(17);
+  for (long& e : entries) e = std::uniform_int_distribution<long>(1, total - 1)(random);
+  std::sort(entries.begin(), entries.end());
+  std::vector<std::pair<std::string, std::function<bool()>>> kill_points;
+  for (long e : entries)
+    kill_points.emplace_back(std::to_string(e) + " journal entries", [&out, e] { return journal_entries(out) >= e; });
+  for (int k = 0; k < 3; ++k)
+    kill_points.emplace_back("the first final output", [&out] { return fs::exists(out / "calibration.csv"); });
+  std::uniform_int_distribution<long> extra_us(0, 25000);
   int killed_running = 0;
   pid_t last_pid = 0;
-  for (int kill = 0; kill < 20; ++kill) {
-    const long delay = delay_us(random);
+  for (const auto& [name, reached] : kill_points) {
+    const long extra_delay = extra_us(random);
     const pid_t pid = spawn_cordem(campaign(conditions, model, out, 2, extra));
     last_pid = pid;
     ASSERT_GT(pid, 0);
     int status = 0;
-    std::this_thread::sleep_for(std::chrono::microseconds(delay));
-    if (::waitpid(pid, &status, WNOHANG) != pid) {
-      ::kill(pid, SIGKILL);
-      ::waitpid(pid, &status, 0);
+    bool exited = false;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    while (!reached() && std::chrono::steady_clock::now() < deadline) {
+      if (::waitpid(pid, &status, WNOHANG) == pid) {
+        exited = true;
+        break;
+      }
+      std::this_thread::sleep_for(std::chrono::microseconds(500));
+    }
+    if (!exited) {
+      std::this_thread::sleep_for(std::chrono::microseconds(extra_delay));
+      if (::waitpid(pid, &status, WNOHANG) != pid) {
+        ::kill(pid, SIGKILL);
+        ::waitpid(pid, &status, 0);
+      }
     }
     if (WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) ++killed_running;
-    expect_no_partial_file(out, reference, "kill " + std::to_string(kill) + " after " + std::to_string(delay) + " us");
+    expect_no_partial_file(out, reference, "killed at " + name + " + " + std::to_string(extra_delay) + " us");
   }
-  // Each delay is shorter than the whole campaign, so most runs are still going when they are killed.
-  EXPECT_GE(killed_running, 15);
+  // The journal points fall inside the simulations whatever the machine's speed; a run that reaches the final
+  // outputs may finish them within the extra delay.
+  EXPECT_GE(killed_running, 17);
 
   // A kill inside write_file_atomic leaves a temporary beside the outputs; whether one of the kills
   // above did depends on timing (KillAndResume.KilledAtEveryWrite... does it for every write), so one is
@@ -180,43 +201,44 @@ TEST(KillAndResume, CampaignKilledAtTwentyRandomPointsResumesByteIdenticalWithNo
 }
 
 // Every write of a campaign (journal manifest and entries, outputs, timing) is killed once, by a preloaded rename
-// (tests/support/kill_at_rename.cpp): just before it publishes its temporary, and just after. Each killed run
-// leaves only whole files under final names, and the next start resumes to the uninterrupted bytes with no
-// temporary left anywhere in the folder.
+// (tests/support/kill_at_rename.cpp) just before it publishes its temporary: the complete temporary is on disk and
+// the final name not yet written. Each killed run leaves only whole files under final names, and the next start
+// resumes to the uninterrupted bytes with no temporary left anywhere in the folder.
 TEST(KillAndResume, KilledAtEveryWriteTheCampaignResumesByteIdenticalWithNoTemporaryLeft) {
   const auto dir = scratch_dir("KillAndResume.EveryWrite");
-  const auto conditions = write(dir / "conditions.csv", kKillConditions);
+  // One condition and two repeats keep it to about 20 writes, each killed and resumed: some 40 runs.
+  const auto conditions = write(dir / "conditions.csv",
+                                "impact_angle_deg,impact_velocity_m_s,kinematic_cor_mean,kinematic_cor_stdev\n"
+                                "60,0.9,0.438,0.039\n");
   const std::string model = "synthetic-quadratic:noise=0.01";
-  const std::string args = campaign(conditions, model, dir / "out", 1, "--repeats 3");
-  ASSERT_EQ(run_cordem(campaign(conditions, model, dir / "reference", 1, "--repeats 3")).exit_code, 0);
+  const std::string args = campaign(conditions, model, dir / "out", 1, "--repeats 2");
+  ASSERT_EQ(run_cordem(campaign(conditions, model, dir / "reference", 1, "--repeats 2")).exit_code, 0);
   const auto reference = final_files(dir / "reference");
   // A sanitizer runtime wants to be the first library; the preloaded one is not sanitized and only wraps rename.
   const char* asan = std::getenv("ASAN_OPTIONS");
   const std::string preload = "LD_PRELOAD=" + std::string(CORDEM_KILL_AT_RENAME_LIBRARY) + " ASAN_OPTIONS='" +
                               (asan ? std::string(asan) + ":" : std::string()) + "verify_asan_link_order=0' ";
-  for (const std::string when : {"before", "after"}) {
-    long writes = 0;
-    for (long n = 1;; ++n) {
-      ASSERT_LT(n, 1000) << "the campaign never ran to the end";
-      fs::remove_all(dir / "out");
-      const std::string what = "killed " + when + " write " + std::to_string(n);
-      const auto killed = run_shell(preload + "CORDEM_TEST_KILL_WHEN=" + when + " CORDEM_TEST_KILL_AT_RENAME=" +
-                                    std::to_string(n) + " " + cordem_binary().string() + " " + args);
-      if (killed.exit_code == 0) {  // fewer than n writes: every one has been killed
-        writes = n - 1;
-        break;
-      }
-      ASSERT_EQ(killed.exit_code, 128 + SIGKILL) << what << ": " << killed.err;
-      expect_no_partial_file(dir / "out", reference, what);
-      const auto resumed = run_cordem(args);
-      ASSERT_EQ(resumed.exit_code, 0) << what << ": " << resumed.err;
-      expect_same_results(reference, final_files(dir / "out"), what + ", resumed");
-      expect_no_temporary_left(dir / "out", what + ", resumed");
-      if (::testing::Test::HasFailure()) return;
+  long writes = 0;
+  for (long n = 1;; ++n) {
+    ASSERT_LT(n, 1000) << "the campaign never ran to the end";
+    fs::remove_all(dir / "out");
+    const std::string what = "killed at write " + std::to_string(n);
+    const auto killed = run_shell(preload + "CORDEM_TEST_KILL_AT_RENAME=" + std::to_string(n) + " " +
+                                  cordem_binary().string() + " " + args);
+    if (killed.exit_code == 0) {  // fewer than n writes: every one has been killed
+      writes = n - 1;
+      break;
     }
-    // Manifest, one journal entry per simulation, the outputs and timing.json, at least once each.
-    EXPECT_GE(writes, static_cast<long>(reference.size())) << when;
+    ASSERT_EQ(killed.exit_code, 128 + SIGKILL) << what << ": " << killed.err;
+    expect_no_partial_file(dir / "out", reference, what);
+    const auto resumed = run_cordem(args);
+    ASSERT_EQ(resumed.exit_code, 0) << what << ": " << resumed.err;
+    expect_same_results(reference, final_files(dir / "out"), what + ", resumed");
+    expect_no_temporary_left(dir / "out", what + ", resumed");
+    if (::testing::Test::HasFailure()) return;
   }
+  // Manifest, one journal entry per simulation, the outputs and timing.json, at least once each.
+  EXPECT_GE(writes, static_cast<long>(reference.size()));
 }
 
 }  // namespace

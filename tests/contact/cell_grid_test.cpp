@@ -58,7 +58,9 @@ std::size_t expect_grid_matches_brute_force(const Scene& s, double cell_size, co
   for (std::uint32_t i = 0; i < s.centers.size(); ++i)
     for (std::uint32_t j = i + 1; j < s.centers.size(); ++j) {
       const double d = (s.centers[i] - s.centers[j]).norm();
-      if (d < cell_size) EXPECT_TRUE(candidates.count({i, j})) << what << ": pair " << i << "," << j << " at " << d << " missed";
+      if (d < cell_size) {
+        EXPECT_TRUE(candidates.count({i, j})) << what << ": pair " << i << "," << j << " at " << d << " missed";
+      }
       if (d < s.radii[i] + s.radii[j]) brute_touching.insert({i, j});
     }
   EXPECT_EQ(touching, brute_touching) << what;

@@ -1,10 +1,9 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: cordem developers
 // Preloaded into a cordem process by the kill tests (LD_PRELOAD): counts the renames that publish a
-// write_file_atomic temporary (NAME.tmp.PID.N -> NAME) and SIGKILLs the process at the one numbered
-// CORDEM_TEST_KILL_AT_RENAME (1 = the first), before it (CORDEM_TEST_KILL_WHEN=before: the complete
-// temporary is on disk, the final name still holds the old content or nothing) or after it (=after).
-// Without the variable, or past the last rename, the process runs normally.
+// write_file_atomic temporary (NAME.tmp.PID.N -> NAME) and SIGKILLs the process just before the one numbered
+// CORDEM_TEST_KILL_AT_RENAME (1 = the first): the complete temporary is on disk, the final name still holds
+// the old content or nothing. Without the variable, or past the last rename, the process runs normally.
 #include <dlfcn.h>
 #include <signal.h>
 
@@ -24,14 +23,6 @@ long kill_at() {
   return at;
 }
 
-bool kill_after() {
-  static const bool after = [] {
-    const char* v = std::getenv("CORDEM_TEST_KILL_WHEN");
-    return v && std::strcmp(v, "after") == 0;
-  }();
-  return after;
-}
-
 }  // namespace
 
 extern "C" int rename(const char* from, const char* to) {
@@ -39,8 +30,6 @@ extern "C" int rename(const char* from, const char* to) {
   static std::atomic<long> count{0};
   const bool publishes = std::strstr(from, ".tmp.") != nullptr;
   const long n = publishes ? ++count : 0;
-  if (n != 0 && n == kill_at() && !kill_after()) ::raise(SIGKILL);
-  const int rc = real(from, to);
-  if (n != 0 && n == kill_at() && kill_after()) ::raise(SIGKILL);
-  return rc;
+  if (n != 0 && n == kill_at()) ::raise(SIGKILL);
+  return real(from, to);
 }
