@@ -6,6 +6,7 @@
 #   scripts/reliability.sh fuzz [--long SECONDS | --runs N] [TARGET...]
 #                                                    build preset fuzz (build-fuzz), fuzz each target (default:
 #                                                    all) for 10 s, SECONDS, or N executions
+#   scripts/reliability.sh fuzz-keep TARGET...        minimise a target's work corpus into tests/fuzz/kept/TARGET.tar.xz
 #   scripts/reliability.sh soak [scene|campaign] [--spheres N] [--steps N] [--conditions N]
 #                                                    under preset asan: a 10,000-sphere scene for 1e5 steps and a
 #                                                    campaign of 20 conditions, RSS sampled over time, leaks, NaN
@@ -58,6 +59,8 @@ run_fuzz() {
     local log="build-fuzz/logs/$t.log"
     [ -d "$seeds" ] || { echo "unknown fuzz target '$t' (no $seeds)" >&2; exit 2; }
     mkdir -p "$work" "$artifacts" "$(dirname "$log")"
+    # The corpus a long run grew (minimised, tests/fuzz/kept/TARGET.tar.xz) is where a fresh work corpus starts.
+    if [ -f "tests/fuzz/kept/$t.tar.xz" ] && [ -z "$(ls -A "$work")" ]; then tar -xJf "tests/fuzz/kept/$t.tar.xz" -C "$work"; fi
     echo "== fuzz $t ($label)"
     # New inputs go to the build tree's corpus; the committed seeds stay as they are.
     local start=$SECONDS rc=0
@@ -212,9 +215,25 @@ PY
   [ $failed -eq 0 ] || { echo "soak found problems (logs in $dir)" >&2; exit 1; }
 }
 
+# Minimises each target's work corpus (libFuzzer -merge: the fewest inputs with the same coverage) and keeps it in
+# the repository as tests/fuzz/kept/TARGET.tar.xz, which later runs start from.
+run_fuzz_keep() {
+  [ $# -gt 0 ] || { echo "usage: $0 fuzz-keep TARGET..." >&2; exit 2; }
+  mkdir -p tests/fuzz/kept
+  for t in "$@"; do
+    local work="build-fuzz/corpus/$t" merged="build-fuzz/merged/$t"
+    [ -d "$work" ] || { echo "no work corpus $work (run the fuzzer first)" >&2; exit 2; }
+    rm -rf "$merged" && mkdir -p "$merged"
+    "build-fuzz/tests/fuzz/fuzz_$t" -merge=1 -timeout=10 -rss_limit_mb=2048 "$merged" "$work" >"build-fuzz/logs/$t.merge.log" 2>&1
+    tar -cJf "tests/fuzz/kept/$t.tar.xz" -C "$merged" --sort=name --owner=0 --group=0 --mtime=@0 .
+    echo "   $t: $(ls "$merged" | wc -l) of $(ls "$work" | wc -l) inputs kept, $(du -k "tests/fuzz/kept/$t.tar.xz" | cut -f1) KiB"
+  done
+}
+
 case "${1:-}" in
   asan) shift; run_asan "$@" ;;
   fuzz) shift; run_fuzz "$@" ;;
+  fuzz-keep) shift; run_fuzz_keep "$@" ;;
   soak) shift; run_soak "$@" ;;
-  *) echo "usage: $0 asan [CTEST_ARGS...] | fuzz [--long SECONDS | --runs N] [TARGET...] | soak [scene|campaign] [--spheres N] [--steps N] [--conditions N]" >&2; exit 2 ;;
+  *) echo "usage: $0 asan [CTEST_ARGS...] | fuzz [--long SECONDS | --runs N] [TARGET...] | fuzz-keep TARGET... | soak [scene|campaign] [--spheres N] [--steps N] [--conditions N]" >&2; exit 2 ;;
 esac
