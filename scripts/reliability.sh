@@ -7,10 +7,10 @@
 #                                                    build preset fuzz (build-fuzz), fuzz each target (default:
 #                                                    all) for 10 s, SECONDS, or N executions
 #   scripts/reliability.sh fuzz-keep TARGET...        minimise a target's work corpus into tests/fuzz/kept/TARGET.tar.xz
-#   scripts/reliability.sh soak [scene|campaign] [--spheres N] [--steps N] [--conditions N]
-#                                                    under preset asan: a 10,000-sphere scene for 1e5 steps and a
-#                                                    campaign of 20 conditions, RSS sampled over time, leaks, NaN
-#                                                    (hours on a small machine: not part of CI)
+#   scripts/reliability.sh soak [scene|campaign] [--spheres N] [--steps N] [--conditions N] [--build DIR] [--model SPEC]
+#                                                    under preset asan (or DIR's cordem): a 10,000-sphere scene for
+#                                                    1e5 steps and a campaign of 20 conditions, RSS sampled over
+#                                                    time, leaks, NaN (hours on a small machine: not part of CI)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 JOBS=${JOBS:-$(nproc)}
@@ -107,19 +107,25 @@ PY
 }
 
 run_soak() {
-  local what=all spheres=10000 steps=100000 conditions=20
+  local what=all spheres=10000 steps=100000 conditions=20 build="" model=dem:mode=direct
   while [ $# -gt 0 ]; do
     case "$1" in
       scene|campaign) what=$1; shift ;;
+      --build) build=$2; shift 2 ;;
+      --model) model=$2; shift 2 ;;
       --spheres) spheres=$2; shift 2 ;;
       --steps) steps=$2; shift 2 ;;
       --conditions) conditions=$2; shift 2 ;;
       *) echo "soak: unknown argument '$1'" >&2; exit 2 ;;
     esac
   done
-  cmake --preset asan
-  cmake --build --preset asan -j "$JOBS" --target cordem
-  local dir=build-asan/soak cordem=build-asan/bin/cordem failed=0
+  # --build DIR: the cordem of an existing build instead of preset asan (memory and NaN only: no leak check).
+  if [ -z "$build" ]; then
+    cmake --preset asan
+    cmake --build --preset asan -j "$JOBS" --target cordem
+    build=build-asan
+  fi
+  local dir=$build/soak cordem=$build/bin/cordem failed=0
   mkdir -p "$dir"
   # Leaks are reported (and fail the exit status) at exit; CORDEM_VALIDATE (on in this preset) makes a NaN or
   # infinity in any body or contact an error at the step it appears.
@@ -195,10 +201,10 @@ print("impact_angle_deg,impact_velocity_m_s,kinematic_cor_mean,kinematic_cor_std
 for k in range(n):  # angles 30-75 deg, speeds 0.7-1.1 m/s, CORs of the paper's range
     print(f"{30 + 45 * k / max(n - 1, 1):.2f},{0.7 + 0.4 * (k % 5) / 4:.2f},{0.30 + 0.2 * (k % 7) / 6:.3f},0.035")
 PY
-    echo "== soak campaign: $conditions conditions, DEM model (log: $dir/campaign.log)"
+    echo "== soak campaign: $conditions conditions, model $model (log: $dir/campaign.log)"
     local start=$SECONDS rc=0
     rm -rf "$dir/campaign"
-    "$cordem" calibrate --conditions "$dir/conditions.csv" --model dem:mode=direct --repeats 1 --golden-iterations 1 \
+    "$cordem" calibrate --conditions "$dir/conditions.csv" --model "$model" --repeats 1 --golden-iterations 1 \
       --sweep-points 3 --bootstrap 50 --jobs 1 --progress none --out "$dir/campaign" >"$dir/campaign.log" 2>&1 &
     local pid=$!
     sample_rss "$pid" "$dir/campaign_rss.csv" &
@@ -235,5 +241,5 @@ case "${1:-}" in
   fuzz) shift; run_fuzz "$@" ;;
   fuzz-keep) shift; run_fuzz_keep "$@" ;;
   soak) shift; run_soak "$@" ;;
-  *) echo "usage: $0 asan [CTEST_ARGS...] | fuzz [--long SECONDS | --runs N] [TARGET...] | fuzz-keep TARGET... | soak [scene|campaign] [--spheres N] [--steps N] [--conditions N]" >&2; exit 2 ;;
+  *) echo "usage: $0 asan [CTEST_ARGS...] | fuzz [--long SECONDS | --runs N] [TARGET...] | fuzz-keep TARGET... | soak [scene|campaign] [--spheres N] [--steps N] [--conditions N] [--build DIR] [--model SPEC]" >&2; exit 2 ;;
 esac

@@ -156,6 +156,13 @@ INSTANTIATE_TEST_SUITE_P(
                 "scene.toml"},
         BadCase{"missing_required", std::string(kBase).replace(std::string(kBase).find("duration = 1e-4\n"), 16, ""), "",
                 "simulation.duration: missing required number"},
+        // A sphere 2.2e117 mm out used to make the union's mass properties take seconds; it is refused before any
+        // quadrature (geometry::union_of_spheres checks the span first).
+        BadCase{"far_template_sphere",
+                std::string(kBase) + "[templates.t]\nlength_unit = 1e-3\nspheres = [[0.0, 0.0, 0.0, 2.5], "
+                                     "[3.0, 0.0, 0.0, 2.2], [2.2e117, 2.4, 0.0, 1.9]]\n[[bodies]]\ntemplate = \"t\"\n"
+                                     "material = \"m\"\nposition = [0.0, 0.0, 0.05]\n",
+                "", "templates.t.spheres: sphere centres span 2.2e+114 but the smallest radius is 0.0019: more than 1e+06 radii apart"},
         BadCase{"damping_mass", std::string(kBase) + "[contact]\ndamping_mass = \"clump\"\n", "",
                 "contact.damping_mass: unknown value 'clump' (allowed: edem, contact-point"},
         BadCase{"damping_mass_twice",
