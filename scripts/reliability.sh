@@ -89,19 +89,21 @@ sample_rss() {
   done
 }
 
-# Growth of the RSS samples: the largest of the last third against the largest of the middle third (the first
-# third holds the start-up: allocation of the grid and contact arrays, the sanitizer's quarantine filling up).
+# Growth of the RSS samples: the median of the last third against the median of the middle third (the first third
+# holds the start-up: allocation of the grid and contact arrays, the sanitizer's quarantine filling up; medians, as
+# the last sample or two see the final outputs being built in memory, e.g. checkpoint.json).
 rss_report() {
   python3 - "$1" <<'PY'
-import csv, sys
+import csv, statistics, sys
 rows = [(int(r["elapsed_s"]), int(r["rss_kb"])) for r in csv.DictReader(open(sys.argv[1]))]
 if len(rows) < 6:
     print(f"   rss: {len(rows)} samples, too few to judge growth"); sys.exit(0)
-n = len(rows); mid = rows[n // 3: 2 * n // 3]; last = rows[2 * n // 3:]
-m, l = max(r[1] for r in mid), max(r[1] for r in last)
+n = len(rows); mid = [r[1] for r in rows[n // 3: 2 * n // 3]]; last = [r[1] for r in rows[2 * n // 3:]]
+m, l = statistics.median(mid), statistics.median(last)
 growth = (l - m) / m
-print(f"   rss: {n} samples over {rows[-1][0]} s; first {rows[0][1] / 1024:.1f} MiB, max of middle third "
-      f"{m / 1024:.1f} MiB, max of last third {l / 1024:.1f} MiB: growth {100 * growth:+.2f} %")
+print(f"   rss: {n} samples over {rows[-1][0]} s; first {rows[0][1] / 1024:.1f} MiB, median of the middle third "
+      f"{m / 1024:.2f} MiB, of the last third {l / 1024:.2f} MiB (growth {100 * growth:+.2f} %), "
+      f"peak {max(r[1] for r in rows) / 1024:.1f} MiB")
 sys.exit(1 if growth > 0.05 else 0)
 PY
 }
