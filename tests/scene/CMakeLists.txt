@@ -14,7 +14,7 @@ cordem_test_binary(cordem_camera_tests
 cordem_test_binary(cordem_collision_tests
   SOURCES collision_test_test.cpp
   DEPS cordem_scene cordem_calibrate
-  LABELS slow)
+  LABELS slow physics)
 add_dependencies(cordem_collision_tests cordem)
 
 # VTK frames and the ParaView state against mechanics (momentum, rigid-body kinematics, closed surfaces).
