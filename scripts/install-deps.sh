@@ -8,6 +8,7 @@ packages=(
   libopenmpi-dev openmpi-bin
   clang-14 libclang-rt-14-dev llvm-14
   python3 python3-numpy python3-matplotlib
+  liggghts  # LIGGGHTS 3.8: the export and analyse tests run it (skipped where absent)
 )
 missing=()
 for p in "${packages[@]}"; do

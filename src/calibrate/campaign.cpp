@@ -553,6 +553,9 @@ std::string campaign_manifest(const CampaignInputs& inputs, const CampaignOption
   out += fmt::format("cordem_version={}\n", kVersion);
   out += fmt::format("conditions_sha256={}\n", inputs.conditions_file.sha256);
   out += fmt::format("parameters_sha256={}\n", inputs.parameters_file.sha256);
+  // Only when given, so that journals of campaigns with the default grain stay valid.
+  if (!inputs.grain_template_file.path.empty())
+    out += fmt::format("grain_template_sha256={}\n", inputs.grain_template_file.sha256);
   out += fmt::format("model={}\n", model.identity);
   out += fmt::format("method={}\n", to_string(m.method));
   out += fmt::format("cor={}\n", to_string(m.cor));

@@ -194,6 +194,7 @@ struct CampaignInputs {
   InputFile conditions_file;
   InputFile parameters_file;
   std::vector<Condition> conditions;
+  InputFile grain_template_file;  ///< `--template`; empty path: the default wedge grain
 };
 
 /// What the runner did, for timing.json and the command's last lines.

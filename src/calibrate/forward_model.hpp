@@ -81,6 +81,8 @@ struct ModelContext {
   std::string options;          ///< "" or "key=value,key=value"
   std::string parameters_path;  ///< as given on the command line ("builtin:..." for the built-in file)
   std::string parameters_text;  ///< the parameters TOML, already validated by calibrate
+  /// The grain template CSV (`--template`, docs/grain.md); both empty: the default wedge grain.
+  std::string grain_template_path, grain_template_text;
 };
 
 /// Builds a model; throws cordem::InputError for bad options, std::runtime_error otherwise.

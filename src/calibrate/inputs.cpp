@@ -7,9 +7,9 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "io/csv.hpp"
+#include "io/parameters.hpp"
 
 #include <fmt/format.h>
-#include <toml++/toml.h>
 
 #include <cmath>
 #include <limits>
@@ -27,8 +27,6 @@ InputFile make_input(std::string path, std::string content) {
   return f;
 }
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
 struct Range {
   double low;
   double high;
@@ -36,41 +34,12 @@ struct Range {
   bool high_open;
   const char* text;
 };
-constexpr Range kPositive{0.0, kInf, true, true, "must be > 0"};
-constexpr Range kNonNegative{0.0, kInf, false, true, "must be >= 0"};
 constexpr Range kCor{0.0, 1.0, true, false, "must be in (0, 1]"};
-constexpr Range kPoisson{-1.0, 0.5, true, true, "must be in (-1, 0.5)"};
 
 bool in_range(double v, const Range& r) {
   const bool above = r.low_open ? v > r.low : v >= r.low;
   const bool below = r.high_open ? v < r.high : v <= r.high;
   return above && below;
-}
-
-long line_of(const toml::node& node) { return static_cast<long>(node.source().begin.line); }
-
-// The line of the deepest table on the path that exists, so "missing" points somewhere useful.
-long nearest_line(const toml::table& root, const std::string& key) {
-  std::string prefix = key;
-  while (true) {
-    const auto dot = prefix.rfind('.');
-    if (dot == std::string::npos) return 0;
-    prefix = prefix.substr(0, dot);
-    if (const toml::node* n = root.at_path(prefix).node()) return line_of(*n);
-  }
-}
-
-void check_number(const toml::table& root, const std::string& path, const std::string& key, const Range& range,
-                  bool required) {
-  const toml::node* node = root.at_path(key).node();
-  if (!node) {
-    if (required) throw InputError(path, nearest_line(root, key), key, "required value is missing");
-    return;
-  }
-  const std::optional<double> v = node->value<double>();
-  if (!v || node->is_boolean()) throw InputError(path, line_of(*node), key, "must be a number");
-  if (!std::isfinite(*v)) throw InputError(path, line_of(*node), key, fmt::format("value {} is not finite", *v));
-  if (!in_range(*v, range)) throw InputError(path, line_of(*node), key, fmt::format("{} {}", range.text, *v));
 }
 
 }  // namespace
@@ -169,44 +138,14 @@ std::vector<Condition> parse_conditions(const InputFile& file) {
 }
 
 void validate_parameters(const InputFile& file) {
-  toml::table root;
-  try {
-    root = toml::parse(file.content, file.path);
-  } catch (const toml::parse_error& e) {
-    throw InputError(file.path, static_cast<long>(e.source().begin.line), "", std::string(e.description()));
-  }
-  const std::string& p = file.path;
-  for (const char* material : {"materials.maize", "materials.galvanized_steel"}) {
-    const std::string m = material;
-    check_number(root, p, m + ".density", kPositive, true);
-    check_number(root, p, m + ".poisson_ratio", kPoisson, true);
-    check_number(root, p, m + ".shear_modulus", kPositive, true);
-  }
-  check_number(root, p, "interactions.maize_maize.static_friction", kNonNegative, true);
-  check_number(root, p, "interactions.maize_maize.rolling_friction", kNonNegative, true);
-  check_number(root, p, "interactions.maize_galvanized_steel.restitution", kCor, true);
-  check_number(root, p, "interactions.maize_galvanized_steel.static_friction", kNonNegative, true);
-  check_number(root, p, "interactions.maize_galvanized_steel.rolling_friction", kNonNegative, true);
-  check_number(root, p, "simulation.time_step", kPositive, true);
-  for (const char* key : {"simulation.smallest_sphere_radius", "simulation.grid_cell_size",
-                          "simulation.sample_interval_collision", "simulation.sample_interval_other",
-                          "simulation.grain_weight", "simulation.spheres_per_grain"})
-    check_number(root, p, key, kPositive, false);
-  // The grain-grain restitution is what the campaign calibrates: a value in the file would be
-  // ignored, so it is refused rather than silently overridden.
-  if (const toml::node* n = root.at_path("interactions.maize_maize.restitution").node())
-    throw InputError(p, line_of(*n), "interactions.maize_maize.restitution",
-                     "is the calibrated quantity: the campaign sets it, remove it from the file");
-  if (const toml::node* n = root.at_path("interactions.maize_maize.restitution_range").node()) {
-    const toml::array* arr = n->as_array();
-    if (!arr || arr->size() != 2)
-      throw InputError(p, line_of(*n), "interactions.maize_maize.restitution_range", "must be an array of two numbers");
-    for (const auto& item : *arr) {
-      const auto v = item.value<double>();
-      if (!v || !in_range(*v, kCor))
-        throw InputError(p, line_of(*n), "interactions.maize_maize.restitution_range", "values must be in (0, 1]");
-    }
-  }
+  io::ParameterRules rules;
+  rules.grain_restitution_allowed = false;  // the calibrated quantity
+  (void)io::read_parameters(file.content, file.path, rules);
+}
+
+InputFile read_grain_template_file(const std::string& path) {
+  if (path.empty()) return {};
+  return make_input(path, read_file(path));
 }
 
 }  // namespace cordem::calibrate

@@ -57,8 +57,11 @@ std::vector<GrainMeasurement> parse_measurements(const InputFile& file);
 /// and a file with no conditions.
 std::vector<Condition> parse_conditions(const InputFile& file);
 
-/// Checks that the parameters TOML parses and holds every value the campaign requires, each in
-/// range (docs/calibration.md lists them). Throws InputError naming the key and line.
+/// Checks the parameters TOML with the one reader (io::read_parameters) and the campaign's rule that the
+/// grain-grain restitution is not in it (it is calibrated). Throws InputError naming every problem's key and line.
 void validate_parameters(const InputFile& file);
+
+/// Reads a grain template CSV (`--template`); an empty path gives an empty InputFile (the default grain).
+InputFile read_grain_template_file(const std::string& path);
 
 }  // namespace cordem::calibrate

@@ -249,7 +249,11 @@ std::string summary_json(const CampaignInputs& inputs, const CampaignOptions& op
   j["inputs"] = {{"conditions", {{"path", inputs.conditions_file.path},
                                  {"sha256", inputs.conditions_file.sha256},
                                  {"conditions", inputs.conditions.size()}}},
-                 {"parameters", {{"path", inputs.parameters_file.path}, {"sha256", inputs.parameters_file.sha256}}}};
+                 {"parameters", {{"path", inputs.parameters_file.path}, {"sha256", inputs.parameters_file.sha256}}},
+                 {"grain_template", inputs.grain_template_file.path.empty()
+                                        ? Json(nullptr)
+                                        : Json{{"path", inputs.grain_template_file.path},
+                                               {"sha256", inputs.grain_template_file.sha256}}}};
   j["model"] = model.identity;
   Json opt;
   opt["method"] = to_string(m.method);
@@ -364,8 +368,12 @@ std::string report_md(const CampaignInputs& inputs, const CampaignOptions& optio
   out += fmt::format("cordem {} ({}), method `{}`, COR `{}`, model `{}`, {} repeats, seed {}.\n\n", kVersion,
                      *kGitCommit ? kGitCommit : "no git commit", to_string(m.method), to_string(m.cor), model.identity,
                      m.repeats, options.seed);
-  out += fmt::format("- conditions: `{}` (SHA-256 {})\n- parameters: `{}` (SHA-256 {})\n\n", inputs.conditions_file.path,
+  out += fmt::format("- conditions: `{}` (SHA-256 {})\n- parameters: `{}` (SHA-256 {})\n", inputs.conditions_file.path,
                      inputs.conditions_file.sha256, inputs.parameters_file.path, inputs.parameters_file.sha256);
+  out += inputs.grain_template_file.path.empty()
+             ? std::string("- grain: the default wedge grain (docs/grain.md)\n\n")
+             : fmt::format("- grain template: `{}` (SHA-256 {})\n\n", inputs.grain_template_file.path,
+                           inputs.grain_template_file.sha256);
 
   out += "## Calibrated COR (the paper's Table 4)\n\n";
   out += fmt::format("| angle (deg) | velocity (m/s) | e_K | status | calibrated e | range | {:.0f}% CI | fit k2, k1, k0 | R^2 | simulations |\n",

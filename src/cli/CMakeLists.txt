@@ -8,6 +8,7 @@ add_executable(cordem
   cmd_simulate.cpp
   cmd_collide.cpp
   cmd_sweep.cpp
+  cmd_export.cpp
   dem_model.cpp
 )
 target_link_libraries(cordem PRIVATE cordem_core CLI11::CLI11 fmt::fmt)

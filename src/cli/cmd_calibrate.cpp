@@ -23,6 +23,7 @@ namespace {
 struct CalibrateArgs {
   std::string conditions;
   std::string params;
+  std::string grain_template;
   std::string measurements;
   double pitch = 17.0;
   std::string pitch_fit = "per-condition";
@@ -53,6 +54,8 @@ void serve(const calibrate::MpiSession& session, int jobs) {
   ModelContext context;
   context.parameters_path = setup.at(2);
   context.parameters_text = setup.at(3);
+  context.grain_template_path = setup.at(5);
+  context.grain_template_text = setup.at(6);
   try {
     const ForwardModelInfo model = make_forward_model(setup.at(1), context);
     if (model.identity != setup.at(4))
@@ -79,6 +82,7 @@ Prepared prepare(const CalibrateArgs& a, int jobs) {
   CampaignInputs& inputs = p.inputs;
   inputs.conditions_file = read_conditions_file(a.conditions);
   inputs.parameters_file = read_parameters_file(a.params);
+  inputs.grain_template_file = read_grain_template_file(a.grain_template);
   inputs.conditions = parse_conditions(inputs.conditions_file);
   validate_parameters(inputs.parameters_file);
 
@@ -114,6 +118,8 @@ Prepared prepare(const CalibrateArgs& a, int jobs) {
 
   p.context.parameters_path = inputs.parameters_file.path;
   p.context.parameters_text = inputs.parameters_file.content;
+  p.context.grain_template_path = inputs.grain_template_file.path;
+  p.context.grain_template_text = inputs.grain_template_file.content;
   p.model = make_forward_model(a.model, p.context);
   if (a.model.rfind("synthetic-", 0) == 0)
     fmt::print(stderr, "calibrate: forward model {} is synthetic (for testing): these results calibrate nothing\n",
@@ -138,7 +144,8 @@ void run(const CalibrateArgs& a) {
     throw;
   }
   const Prepared& p = *prepared;
-  session.broadcast(pack_strings({"ok", a.model, p.context.parameters_path, p.context.parameters_text, p.model.identity}));
+  session.broadcast(pack_strings({"ok", a.model, p.context.parameters_path, p.context.parameters_text, p.model.identity,
+                                  p.context.grain_template_path, p.context.grain_template_text}));
 
   const CampaignRun result = run_campaign(p.inputs, p.options, p.model, &session);
   for (const auto& r : result.results) {
@@ -169,6 +176,8 @@ const RegisterCommand kRegister([](CLI::App& app) {
                   "Conditions CSV (impact_angle_deg, impact_velocity_m_s, kinematic_cor_mean, kinematic_cor_stdev); "
                   "default: the paper's Table 1, built in");
   cmd->add_option("--params", args->params, "Parameters TOML (materials, interactions); default: the paper's, built in");
+  cmd->add_option("--template", args->grain_template,
+                  "Grain template CSV (x,y,z,r in metres, as `cordem grain` writes) instead of the wedge grain");
   cmd->add_option("--pitch", args->pitch,
                   "Measured method: the long-axis pitch at impact (deg) the pose search starts from, or every condition "
                   "keeps with --pitch-fit shared")

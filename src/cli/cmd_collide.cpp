@@ -83,18 +83,26 @@ void run_collide(const CollideOptions& o) {
   if (!(o.angle_deg > 0 && o.angle_deg < 90)) throw InputError("--angle", 0, "", fmt::format("{} is outside (0, 90) degrees", o.angle_deg));
   if (!(o.velocity > 0)) throw InputError("--velocity", 0, "", fmt::format("{} m/s is not a positive speed", o.velocity));
   if (o.repeats < 1) throw InputError("--repeats", 0, "", "must be at least 1");
-  const double cor = o.cor ? *o.cor : table_cor(o.angle_deg, o.velocity);
-  if (!(cor > 0 && cor <= 1)) throw InputError("--cor", 0, "", fmt::format("{} is outside (0, 1]", cor));
   if (o.mode != "rig" && o.mode != "direct") throw InputError("--mode", 0, "", "must be rig or direct");
 
   scene::CollisionTestConfig config;
-  const auto params = calibrate::read_parameters_file(o.params);
-  config.materials = scene::read_collision_materials(params.content, params.path);
   if (o.template_csv.empty()) {
     config.grain = scene::default_grain();
   } else {
     config.grain = std::make_shared<const geometry::ClumpTemplate>(io::read_clump_template_csv(o.template_csv, o.template_csv));
   }
+  const auto params = calibrate::read_parameters_file(o.params);
+  io::ParameterRules rules;
+  rules.smallest_sphere_radius = config.grain->min_radius();
+  config.materials = scene::read_collision_materials(params.content, params.path, rules);
+  // The input COR: --cor, else the parameters file's grain-grain restitution, else the built-in table's e_K.
+  const std::optional<double>& file_cor = config.materials.grain_restitution;
+  if (o.cor && file_cor)
+    std::fprintf(stderr, "%s", fmt::format("collide: --cor {} replaces {}.restitution = {} of {}\n", *o.cor,
+                                           config.materials.grain_grain_table, *file_cor, params.path).c_str());
+  const double cor = o.cor ? *o.cor : file_cor ? *file_cor : table_cor(o.angle_deg, o.velocity);
+  const char* cor_source = o.cor ? "--cor" : file_cor ? "parameters" : "table";
+  if (!(cor > 0 && cor <= 1)) throw InputError("--cor", 0, "", fmt::format("{} is outside (0, 1]", cor));
   config.input_cor = cor;
   config.mode = o.mode == "rig" ? scene::CollisionMode::rig : scene::CollisionMode::direct;
   config.impact_angle_deg = o.angle_deg;
@@ -142,8 +150,8 @@ void run_collide(const CollideOptions& o) {
   };
   using R = scene::CollisionTestResult;
   nlohmann::json j;
-  j["input"] = {{"angle_deg", o.angle_deg}, {"velocity_m_s", o.velocity}, {"cor", cor}, {"mode", o.mode},
-                {"repeats", o.repeats}, {"seed", o.seed}};
+  j["input"] = {{"angle_deg", o.angle_deg}, {"velocity_m_s", o.velocity}, {"cor", cor}, {"cor_source", cor_source},
+                {"mode", o.mode}, {"repeats", o.repeats}, {"seed", o.seed}};
   for (const auto& [name, value] : scene::collision_option_values(config)) j["input"]["collision_options"][name] = value;
   j["input"]["damping"] = contact::to_string(config.damping);
   j["rig"] = {{"a_mm", config.rig.a * 1e3}, {"b_mm", config.rig.b * 1e3}, {"c_mm", config.rig.c * 1e3},
@@ -243,7 +251,8 @@ const RegisterCommand reg{[](CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("collide", "The paper's grain-grain collision test for one impact condition");
   cmd->add_option("--angle", o->angle_deg, "Impact angle below the horizontal (deg)")->required();
   cmd->add_option("--velocity", o->velocity, "Impact speed of each grain (m/s)")->required();
-  cmd->add_option("--cor", o->cor, "Grain-grain input COR (default: the kinematic COR of the built-in table)");
+  cmd->add_option("--cor", o->cor, "Grain-grain input COR (default: the parameters file's grain-grain restitution, else the kinematic COR of "
+                  "the built-in table)");
   cmd->add_option("--mode", o->mode, "rig (slide down the plates) or direct (start just before contact)");
   cmd->add_option("--repeats", o->repeats, "Runs with seeded perturbations of the start poses");
   cmd->add_option("--seed", o->seed, "Seed of the first repeat");

@@ -16,6 +16,7 @@
 #include "core/error.hpp"
 #include "core/version.hpp"
 #include "io/csv.hpp"
+#include "io/parameters.hpp"
 #include "scene/collision_options.hpp"
 #include "scene/scene.hpp"
 #include "scene/toml_reader.hpp"
@@ -78,6 +79,7 @@ struct SweepSpec {
   std::string out = "results/sweep";
   std::map<std::string, std::string> fixed;  // collide: values not swept (as written)
   calibrate::InputFile parameters;           // collide: materials (the paper's by default)
+  calibrate::InputFile grain_template;       // collide: the grain (empty path: the default wedge grain)
   fs::path scene;                            // scene: the scene file
   std::vector<std::string> collect;          // scene: dotted paths into summary.json
   std::string seed_key;                      // scene: the key each repeat's seed is set to
@@ -269,6 +271,11 @@ SweepSpec parse_spec(const fs::path& file, const std::string& text) {
           params = *node->value<std::string>();
           continue;
         }
+        if (key == "template") {
+          if (!node->is_string()) throw InputError(file.string(), line_of(*node), full, "expected a file name");
+          s.grain_template = calibrate::read_grain_template_file((base / *node->value<std::string>()).string());
+          continue;
+        }
         if (swept.contains(key))
           throw InputError(file.string(), line_of(*node), full, "also swept; give it in one place only");
         check_collide_value(s, key, *node, full);
@@ -278,7 +285,14 @@ SweepSpec parse_spec(const fs::path& file, const std::string& text) {
     } else {
       s.parameters = calibrate::read_parameters_file("");
     }
-    calibrate::validate_parameters(s.parameters);
+    // The grain-grain restitution of the parameters file is the default input COR; given twice it is ambiguous.
+    const io::Parameters parameters = io::read_parameters(s.parameters.content, s.parameters.path);
+    if (parameters.grain_restitution) {
+      if (swept.contains("cor") || s.fixed.contains("cor"))
+        throw InputError(s.parameters.path, parameters.grain_restitution_line, parameters.grain_grain_table + ".restitution",
+                         "the sweep also gives cor: give the grain-grain input COR in one place only");
+      s.fixed["cor"] = io::format_double(*parameters.grain_restitution);
+    }
     for (const char* required : {"angle", "velocity", "cor"})
       if (!swept.contains(required) && !s.fixed.contains(required))
         throw InputError(file.string(), 0, fmt::format("collide.{}", required), "required: give it in [collide] or sweep it");
@@ -389,6 +403,8 @@ calibrate::TaskEvaluator sweep_evaluator(std::shared_ptr<const SweepSpec> spec, 
           calibrate::ModelContext context;
           context.parameters_path = s.parameters.path;
           context.parameters_text = s.parameters.content;
+          context.grain_template_path = s.grain_template.path;
+          context.grain_template_text = s.grain_template.content;
           it = models->emplace(name, calibrate::make_forward_model(name, context)).first;
         }
         model = it->second.evaluate;
@@ -448,8 +464,10 @@ struct SweepArgs {
 
 std::string manifest(const SweepSpec& s) {
   std::string out = fmt::format("cordem_version={}\nspec_sha256={}\n", kVersion, calibrate::Sha256::hex(s.text));
-  if (s.target == Target::collide) out += fmt::format("parameters_sha256={}\n", s.parameters.sha256);
-  else {
+  if (s.target == Target::collide) {
+    out += fmt::format("parameters_sha256={}\n", s.parameters.sha256);
+    if (!s.grain_template.path.empty()) out += fmt::format("grain_template_sha256={}\n", s.grain_template.sha256);
+  } else {
     // The scene file itself; files it names (templates, meshes) are not hashed (docs/sweep.md).
     std::ifstream in(s.scene, std::ios::binary);
     std::stringstream text;

@@ -5,8 +5,10 @@
 // condition and repeat; every input COR restarts from that state, which equals a full run bit for bit
 // (reuse=0 runs every simulation in full instead).
 #include "calibrate/forward_model.hpp"
+#include "calibrate/sha256.hpp"
 #include "contact/options.hpp"
 #include "core/error.hpp"
+#include "io/template_csv.hpp"
 #include "scene/collision_options.hpp"
 #include "scene/collision_test.hpp"
 
@@ -116,8 +118,15 @@ class DemModel {
 
 calibrate::ForwardModelInfo make_dem_model(const calibrate::ModelContext& ctx) {
   scene::CollisionTestConfig base;
-  base.materials = scene::read_collision_materials(ctx.parameters_text, ctx.parameters_path);
-  base.grain = scene::default_grain();
+  if (ctx.grain_template_text.empty()) {
+    base.grain = scene::default_grain();
+  } else {
+    base.grain = std::make_shared<const geometry::ClumpTemplate>(io::parse_clump_template_csv(
+        ctx.grain_template_text, ctx.grain_template_path, "template " + calibrate::Sha256::hex(ctx.grain_template_text)));
+  }
+  io::ParameterRules rules;
+  rules.smallest_sphere_radius = base.grain->min_radius();  // the grain's own smallest sphere sets the Rayleigh step
+  base.materials = scene::read_collision_materials(ctx.parameters_text, ctx.parameters_path, rules);
   std::string mode = "direct";
   bool reuse = true;
   std::stringstream options(ctx.options);

@@ -57,6 +57,16 @@ geometry::ClumpTemplate read_clump_template_csv(const std::filesystem::path& pat
   }
 }
 
+geometry::ClumpTemplate parse_clump_template_csv(std::string_view text, const std::string& source_name,
+                                                 const std::string& name, double length_unit) {
+  const SphereList s = parse_template_csv(text, source_name, length_unit);
+  try {
+    return geometry::make_clump_template(name, s.centers, s.radii);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(source_name, 0, "", e.what());
+  }
+}
+
 void write_template_csv(const std::filesystem::path& path, const geometry::ClumpTemplate& clump) {
   std::string out;
   out += fmt::format("# cordem clump template: {}\n", clump.name);

@@ -30,6 +30,9 @@ SphereList parse_template_csv(std::string_view text, const std::string& source_n
 /// Throws InputError naming the file for spheres the mass properties refuse (see union_of_spheres).
 geometry::ClumpTemplate read_clump_template_csv(const std::filesystem::path& path, const std::string& name,
                                                 double length_unit = 1.0);
+/// The same from a file's text (source_name names it in messages).
+geometry::ClumpTemplate parse_clump_template_csv(std::string_view text, const std::string& source_name,
+                                                 const std::string& name, double length_unit = 1.0);
 
 /// Writes the template's spheres in its principal frame (x,y,z,r in metres), with comment lines
 /// giving its name, volume and principal moments; atomically.

@@ -7,7 +7,6 @@
 #include "core/error.hpp"
 #include "io/csv.hpp"
 #include "geometry/wedge_grain.hpp"
-#include "scene/toml_reader.hpp"
 
 #include <fmt/format.h>
 
@@ -385,60 +384,23 @@ PairDamping PairDampingMeter::result() const {
   return out;
 }
 
-CollisionMaterials read_collision_materials(const std::string& toml_text, const std::string& source_name) {
-  toml::table doc;
-  try {
-    doc = toml::parse(toml_text, source_name);
-  } catch (const toml::parse_error& e) {
-    throw InputError(source_name, static_cast<long>(e.source().begin.line), "", std::string(e.description()));
-  }
-  TomlReader root(doc, "", source_name);
+CollisionMaterials collision_materials(const io::Parameters& p) {
   CollisionMaterials m;
-  const auto material = [&](const std::string& name) {
-    const toml::table* mats = root.table("materials");
-    if (!mats || !mats->get(name) || !mats->get(name)->is_table()) root.fail("materials." + name, "missing table");
-    TomlReader r(*mats->get(name)->as_table(), "materials." + name, source_name);
-    body::Material out;
-    out.name = name;
-    out.density = r.number("density");
-    out.poisson_ratio = r.number("poisson_ratio");
-    out.shear_modulus = r.number("shear_modulus");
-    if (out.density <= 0) r.fail_at(*r.node("density"), "density", "must be positive");
-    if (!(out.poisson_ratio > -1 && out.poisson_ratio < 0.5)) r.fail_at(*r.node("poisson_ratio"), "poisson_ratio", "must lie in (-1, 0.5)");
-    if (out.shear_modulus <= 0) r.fail_at(*r.node("shear_modulus"), "shear_modulus", "must be positive");
-    return out;
-  };
-  m.grain = material("maize");
-  m.plate = material("galvanized_steel");
-  const toml::table* inter = root.table("interactions");
-  if (!inter) root.fail("interactions", "missing table");
-  TomlReader inter_reader(*inter, "interactions", source_name);
-  const toml::table* mm = inter_reader.table("maize_maize");
-  const toml::table* ms = inter_reader.table("maize_galvanized_steel");
-  if (!mm) inter_reader.fail("maize_maize", "missing table");
-  if (!ms) inter_reader.fail("maize_galvanized_steel", "missing table");
-  TomlReader mmr(*mm, "interactions.maize_maize", source_name), msr(*ms, "interactions.maize_galvanized_steel", source_name);
-  m.grain_static_friction = mmr.number("static_friction");
-  m.grain_rolling_friction = mmr.number("rolling_friction", 0.0);
-  m.grain_plate.restitution = msr.number("restitution");
-  m.grain_plate.static_friction = msr.number("static_friction");
-  m.grain_plate.rolling_friction = msr.number("rolling_friction", 0.0);
-  if (m.grain_plate.restitution < 0 || m.grain_plate.restitution > 1)
-    msr.fail_at(*msr.node("restitution"), "restitution", "must lie in [0, 1]");
-  if (const toml::table* sim = root.table("simulation")) {
-    TomlReader s(*sim, "simulation", source_name);
-    m.time_step = s.number("time_step", m.time_step);
-    m.sample_interval = s.number("sample_interval_collision", m.sample_interval);
-    if (!(m.time_step > 0)) s.fail_at(*s.node("time_step"), "time_step", "must be positive");
-    const double rayleigh = body::rayleigh_time_step(s.number("smallest_sphere_radius", 1.9e-3), m.grain);
-    if (m.time_step > rayleigh)
-      s.fail_at(*s.node("time_step"), "time_step", fmt::format("above the Rayleigh time step {} s", rayleigh));
-    // The paper uses 5 %; below 0.1 % one collision test takes billions of steps, a run that never ends.
-    if (m.time_step < 1e-3 * rayleigh)
-      s.fail_at(*s.node("time_step"), "time_step",
-                fmt::format("below 0.1 % of the Rayleigh time step {} s: a collision test would not finish", rayleigh));
-  }
+  m.grain = p.grain;
+  m.plate = p.plate;
+  m.grain_plate = p.grain_plate;
+  m.grain_static_friction = p.grain_static_friction;
+  m.grain_rolling_friction = p.grain_rolling_friction;
+  m.time_step = p.simulation.time_step;
+  m.sample_interval = p.simulation.sample_interval_collision;
+  m.grain_restitution = p.grain_restitution;
+  m.grain_grain_table = p.grain_grain_table;
   return m;
+}
+
+CollisionMaterials read_collision_materials(const std::string& toml_text, const std::string& source_name,
+                                            const io::ParameterRules& rules) {
+  return collision_materials(io::read_parameters(toml_text, source_name, rules));
 }
 
 std::shared_ptr<const geometry::ClumpTemplate> default_grain() {

@@ -8,6 +8,7 @@
 #include "body/material.hpp"
 #include "geometry/clump_template.hpp"
 #include "integrate/world.hpp"
+#include "io/parameters.hpp"
 
 #include <array>
 #include <cstdint>
@@ -29,11 +30,17 @@ struct CollisionMaterials {
   double grain_rolling_friction = 0.0607;
   double time_step = 9.19e-7;          // s; the paper's 5 % of the Rayleigh step
   double sample_interval = 1e-6;       // s; export interval inside the collision window
+  /// The file's grain-grain restitution (interactions.<grain>_<grain>.restitution), when it gives one.
+  std::optional<double> grain_restitution;
+  std::string grain_grain_table = "interactions.maize_maize";
 };
 
-/// Reads the paper-style parameters TOML ([materials.maize], [materials.galvanized_steel],
-/// [interactions.maize_maize], [interactions.maize_galvanized_steel], [simulation]); InputError on problems.
-CollisionMaterials read_collision_materials(const std::string& toml_text, const std::string& source_name);
+/// Reads the parameters TOML with the one reader (io::read_parameters, docs/collision-test.md "Parameters file"):
+/// the materials in the roles grain and plate, their interactions and [simulation]; InputError on problems.
+CollisionMaterials read_collision_materials(const std::string& toml_text, const std::string& source_name,
+                                            const io::ParameterRules& rules = {});
+/// The same from a file already read.
+CollisionMaterials collision_materials(const io::Parameters& parameters);
 
 enum class CollisionMode { rig, direct };
 

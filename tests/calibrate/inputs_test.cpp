@@ -76,15 +76,16 @@ TEST(CalibrateInputs, ParametersMissingARequiredValueNameTheKey) {
   text.erase(pos, text.find('\n', pos) - pos);
   EXPECT_EQ(input_error([&] { validate_parameters(text_file("p.toml", text)); }),
             "p.toml:5: materials.maize.shear_modulus: required value is missing");
+  // Every problem at once (io::read_parameters): here the two tables the file lacks.
   EXPECT_EQ(input_error([&] { validate_parameters(text_file("p.toml", "[simulation]\ntime_step = 1e-6\n")); }),
-            "p.toml: materials.maize.density: required value is missing");
+            "p.toml: materials: required table is missing\np.toml: interactions: required table is missing");
 }
 
 TEST(CalibrateInputs, ParametersOutOfRangeOrMalformedAreRejected) {
   std::string text(builtin_parameters_toml());
   text.replace(text.find("restitution = 0.613"), 19, "restitution = 1.613");
   EXPECT_NE(input_error([&] { validate_parameters(text_file("p.toml", text)); })
-                .find("interactions.maize_galvanized_steel.restitution: must be in (0, 1] 1.613"),
+                .find("interactions.maize_galvanized_steel.restitution: must be in (0, 1], got 1.613"),
             std::string::npos);
   EXPECT_NE(input_error([&] { validate_parameters(text_file("p.toml", "[materials\n")); }).find("p.toml:1:"),
             std::string::npos);
