@@ -11,6 +11,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <map>
 #include <set>
@@ -223,97 +224,109 @@ void read_clumps(const LiggghtsScript& sc, ExportData& d) {
 }  // namespace
 
 LiggghtsScript parse_liggghts_script(const std::filesystem::path& script) {
-  const std::string path = script.string();
-  if (!std::filesystem::exists(script)) throw InputError(path, 0, "", "file not found");
-  std::istringstream in(read_file(script));
+  if (!std::filesystem::exists(script)) throw InputError(script.string(), 0, "", "file not found");
   LiggghtsScript out;
   std::map<std::string, std::string> vars;
-  std::string raw, pending;
-  long line_no = 0, start_line = 0;
   bool have_dt = false;
   std::string atom_dump_id, local_dump_id;
   std::vector<std::string> local_columns;
   long local_line = 0;
-  while (std::getline(in, raw)) {
-    ++line_no;
-    if (pending.empty()) start_line = line_no;
-    if (const auto hash = raw.find('#'); hash != std::string::npos) raw.erase(hash);
-    // '&' at the end continues a command on the next line.
-    const auto last = raw.find_last_not_of(" \t\r");
-    if (last != std::string::npos && raw[last] == '&') {
-      pending += raw.substr(0, last) + " ";
-      continue;
+  // `include FILE` is read in place (as LIGGGHTS does, relative to the folder it runs in: the script's); errors name
+  // the file they are in.
+  std::function<void(const std::filesystem::path&, int)> read_commands = [&](const std::filesystem::path& file, int depth) {
+    const std::string path = file.string();
+    std::istringstream in(read_file(file));
+    std::string raw, pending;
+    long line_no = 0, start_line = 0;
+    while (std::getline(in, raw)) {
+      ++line_no;
+      if (pending.empty()) start_line = line_no;
+      if (const auto hash = raw.find('#'); hash != std::string::npos) raw.erase(hash);
+      // '&' at the end continues a command on the next line.
+      const auto last = raw.find_last_not_of(" \t\r");
+      if (last != std::string::npos && raw[last] == '&') {
+        pending += raw.substr(0, last) + " ";
+        continue;
+      }
+      std::string line = pending + raw;
+      pending.clear();
+      // Substitute ${name} and $x.
+      for (std::size_t pos = line.find('$'); pos != std::string::npos; pos = line.find('$', pos)) {
+        std::string name;
+        std::size_t len;
+        if (pos + 1 < line.size() && line[pos + 1] == '{') {
+          const auto close = line.find('}', pos);
+          if (close == std::string::npos) throw InputError(path, start_line, "", "unterminated ${...}");
+          name = line.substr(pos + 2, close - pos - 2);
+          len = close - pos + 1;
+        } else {
+          name = line.substr(pos + 1, 1);
+          len = 2;
+        }
+        auto it = vars.find(name);
+        if (it == vars.end()) throw InputError(path, start_line, name, "variable used before it is defined");
+        line.replace(pos, len, it->second);
+        pos += it->second.size();
+      }
+      const auto tok = tokenize(line, path, start_line);
+      if (tok.empty()) continue;
+      const std::string& cmd = tok[0];
+      if (cmd == "include") {
+        if (tok.size() != 2) throw InputError(path, start_line, "include", "needs one file name");
+        const std::filesystem::path included = script.parent_path() / tok[1];
+        if (!std::filesystem::exists(included)) throw InputError(path, start_line, "include", included.string() + ": file not found");
+        if (depth >= 8) throw InputError(path, start_line, "include", "nested more than 8 deep");
+        read_commands(included, depth + 1);
+      } else if (cmd == "variable" && tok.size() >= 4) {
+        if (tok[2] == "equal" || tok[2] == "index" || tok[2] == "string") {
+          if (tok[2] == "equal" && !to_double(tok[3]))
+            throw InputError(path, start_line, tok[1], fmt::format("only numeric equal-style variables are read, not '{}'", tok[3]));
+          vars[tok[1]] = tok[3];
+        }
+      } else if (cmd == "timestep") {
+        if (have_dt) throw InputError(path, start_line, "timestep", "the timestep changes during the run; cordem needs one");
+        const auto v = tok.size() == 2 ? to_double(tok[1]) : std::nullopt;
+        if (!v || !(*v > 0.0) || !std::isfinite(*v)) throw InputError(path, start_line, "timestep", "needs one positive number");
+        out.timestep = *v;
+        have_dt = true;
+      } else if (cmd == "fix" && tok.size() >= 4 && tok[3].rfind("multisphere", 0) == 0) {
+        if (tok[3] != "multisphere")
+          throw InputError(path, start_line, tok[3], "only fix multisphere is read (not its variants)");
+        out.multisphere = true;
+      } else if (cmd == "compute" && tok.size() >= 6 && tok[3] == "multisphere" && tok[4] == "property") {
+        out.body_properties[tok[1]] = tok[5];
+      } else if (cmd == "compute" && tok.size() >= 4 && tok[3] == "pair/gran/local") {
+        out.contact_compute = tok[1];
+        out.contact_keywords.assign(tok.begin() + 4, tok.end());
+        if (out.contact_keywords.empty())
+          throw InputError(path, start_line, "pair/gran/local", "name its keywords (at least: pos id force)");
+        for (const auto& k : out.contact_keywords) {
+          bool known = false;
+          for (const auto& [name, width] : keyword_layout()) known = known || name == k;
+          if (!known) throw InputError(path, start_line, k, "keyword not read by cordem (history, heatFlux are not)");
+        }
+      } else if (cmd == "dump" && tok.size() >= 6 && tok[3] == "custom") {
+        atom_dump_id = tok[1];
+        out.atom_dump = script.parent_path() / tok[5];
+      } else if (cmd == "dump" && tok.size() >= 7 && tok[3] == "local") {
+        // A local dump of multisphere body properties, or of the contacts.
+        const std::string& first = tok[6];
+        bool of_bodies = false;
+        for (const auto& [id, prop] : out.body_properties)
+          of_bodies = of_bodies || first == "c_" + id || first.rfind("c_" + id + "[", 0) == 0;
+        if (of_bodies) {
+          out.body_dump = script.parent_path() / tok[5];
+        } else {
+          local_dump_id = tok[1];
+          out.contact_dump = script.parent_path() / tok[5];
+          local_columns.assign(tok.begin() + 6, tok.end());
+          local_line = start_line;
+        }
+      }
     }
-    std::string line = pending + raw;
-    pending.clear();
-    // Substitute ${name} and $x.
-    for (std::size_t pos = line.find('$'); pos != std::string::npos; pos = line.find('$', pos)) {
-      std::string name;
-      std::size_t len;
-      if (pos + 1 < line.size() && line[pos + 1] == '{') {
-        const auto close = line.find('}', pos);
-        if (close == std::string::npos) throw InputError(path, start_line, "", "unterminated ${...}");
-        name = line.substr(pos + 2, close - pos - 2);
-        len = close - pos + 1;
-      } else {
-        name = line.substr(pos + 1, 1);
-        len = 2;
-      }
-      auto it = vars.find(name);
-      if (it == vars.end()) throw InputError(path, start_line, name, "variable used before it is defined");
-      line.replace(pos, len, it->second);
-      pos += it->second.size();
-    }
-    const auto tok = tokenize(line, path, start_line);
-    if (tok.empty()) continue;
-    const std::string& cmd = tok[0];
-    if (cmd == "variable" && tok.size() >= 4) {
-      if (tok[2] == "equal" || tok[2] == "index" || tok[2] == "string") {
-        if (tok[2] == "equal" && !to_double(tok[3]))
-          throw InputError(path, start_line, tok[1], fmt::format("only numeric equal-style variables are read, not '{}'", tok[3]));
-        vars[tok[1]] = tok[3];
-      }
-    } else if (cmd == "timestep") {
-      if (have_dt) throw InputError(path, start_line, "timestep", "the timestep changes during the run; cordem needs one");
-      const auto v = tok.size() == 2 ? to_double(tok[1]) : std::nullopt;
-      if (!v || !(*v > 0.0) || !std::isfinite(*v)) throw InputError(path, start_line, "timestep", "needs one positive number");
-      out.timestep = *v;
-      have_dt = true;
-    } else if (cmd == "fix" && tok.size() >= 4 && tok[3].rfind("multisphere", 0) == 0) {
-      if (tok[3] != "multisphere")
-        throw InputError(path, start_line, tok[3], "only fix multisphere is read (not its variants)");
-      out.multisphere = true;
-    } else if (cmd == "compute" && tok.size() >= 6 && tok[3] == "multisphere" && tok[4] == "property") {
-      out.body_properties[tok[1]] = tok[5];
-    } else if (cmd == "compute" && tok.size() >= 4 && tok[3] == "pair/gran/local") {
-      out.contact_compute = tok[1];
-      out.contact_keywords.assign(tok.begin() + 4, tok.end());
-      if (out.contact_keywords.empty())
-        throw InputError(path, start_line, "pair/gran/local", "name its keywords (at least: pos id force)");
-      for (const auto& k : out.contact_keywords) {
-        bool known = false;
-        for (const auto& [name, width] : keyword_layout()) known = known || name == k;
-        if (!known) throw InputError(path, start_line, k, "keyword not read by cordem (history, heatFlux are not)");
-      }
-    } else if (cmd == "dump" && tok.size() >= 6 && tok[3] == "custom") {
-      atom_dump_id = tok[1];
-      out.atom_dump = script.parent_path() / tok[5];
-    } else if (cmd == "dump" && tok.size() >= 7 && tok[3] == "local") {
-      // A local dump of multisphere body properties, or of the contacts.
-      const std::string& first = tok[6];
-      bool of_bodies = false;
-      for (const auto& [id, prop] : out.body_properties)
-        of_bodies = of_bodies || first == "c_" + id || first.rfind("c_" + id + "[", 0) == 0;
-      if (of_bodies) {
-        out.body_dump = script.parent_path() / tok[5];
-      } else {
-        local_dump_id = tok[1];
-        out.contact_dump = script.parent_path() / tok[5];
-        local_columns.assign(tok.begin() + 6, tok.end());
-        local_line = start_line;
-      }
-    }
-  }
+  };
+  read_commands(script, 0);
+  const std::string path = script.string();
   if (!have_dt) throw InputError(path, 0, "timestep", "no timestep command");
   if (out.multisphere && out.body_dump.empty())
     throw InputError(path, 0, "dump", "fix multisphere, but no 'dump ... local' of compute multisphere properties");

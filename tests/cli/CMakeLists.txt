@@ -48,7 +48,7 @@ else()
 endif()
 # Runs LIGGGHTS where it is installed (scripts/install-deps.sh installs it); skipped otherwise.
 cordem_test_binary(cordem_cli_export_tests
-  SOURCES export_test.cpp
+  SOURCES export_test.cpp materials_test.cpp
   DEPS cordem_core nlohmann_json::nlohmann_json fmt::fmt
   LABELS cli)
 add_dependencies(cordem_cli_export_tests cordem)
