@@ -19,8 +19,9 @@ std::string num(double v) { return format_double(v); }
 std::string provenance(const DemInputs& in, const std::string& marker) {
   std::string out;
   for (const auto& line : in.provenance) out += marker + " " + line + "\n";
-  out += fmt::format("{} parameters: {}; grain: {} ({} spheres); written by cordem {}\n", marker, in.parameters.source,
-                     in.grain.name, in.grain.radius.size(), kVersion);
+  const bool counted = in.grain.name.find("spheres") != std::string::npos;  // the wedge grain's name counts them
+  out += fmt::format("{} parameters: {}; grain: {}{}; written by cordem {}\n", marker, in.parameters.source, in.grain.name,
+                     counted ? "" : fmt::format(" ({} spheres)", in.grain.radius.size()), kVersion);
   return out;
 }
 
@@ -74,7 +75,7 @@ std::string liggghts_input(const DemInputs& in) {
     const Vec3& c = in.grain.local_center[i];
     out += fmt::format("                {} {} {} {} &\n", num(c.x()), num(c.y()), num(c.z()), num(in.grain.radius[i]));
   }
-  out += fmt::format("                scale 1.0 type 1 mass {} use_density inertia_tensor {} 0 0 {} 0 {}\n",
+  out += fmt::format("                type 1 mass {} use_density inertia_tensor {} 0 0 {} 0 {}\n",
                      num(grain_mass(in)), num(moments.x()), num(moments.y()), num(moments.z()));
   out += fmt::format("fix             {} all particledistribution/discrete 32452843 1 cordem_grain 1.0\n",
                      kLiggghtsGrainDistribution);

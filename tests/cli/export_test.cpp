@@ -115,8 +115,16 @@ TEST(Export, LiggghtsRunsTheExportUnchangedAndGivesBackTheCalibratedCor) {
       "neighbor 0.0005 bin\nneigh_modify delay 0\n"
       "include grain.lig\n"
       "fix gravity all gravity 9.81 vector 0.0 0.0 -1.0\n";
+  // The first sample of cordem's collision is one step before contact; LIGGGHTS starts 50 us earlier, the free flight
+  // under gravity (no spin) taken back exactly, so that its first dumped samples precede the contact.
+  const double back = 50e-6, g_z = 9.81;
   for (int g = 0; g < 2; ++g) {
-    const auto& s = start[g];
+    std::vector<double> s = start[g];
+    ASSERT_EQ(s.size(), 13u);
+    ASSERT_EQ(s[10] * s[10] + s[11] * s[11] + s[12] * s[12], 0.0) << "direct mode starts without spin";
+    s[9] += g_z * back;
+    for (int k = 0; k < 3; ++k) s[k] -= s[7 + k] * back;
+    s[2] += 0.5 * g_z * back * back;
     driver += fmt::format("region r{0} block {1:.17g} {2:.17g} {3:.17g} {4:.17g} {5:.17g} {6:.17g} units box\n", g + 1,
                           s[0] - 5e-4, s[0] + 5e-4, s[1] - 5e-4, s[1] + 5e-4, s[2] - 5e-4, s[2] + 5e-4);
     driver += fmt::format("fix ins{0} all insert/pack seed 32452867 distributiontemplate cordem_grains vel constant "
@@ -140,7 +148,7 @@ TEST(Export, LiggghtsRunsTheExportUnchangedAndGivesBackTheCalibratedCor) {
       "c_cpgl[17] c_cpgl[18]\n"
       "dump_modify contacts format \"%.15g %.15g %.15g %.15g %.15g %.15g %.0f %.0f %.0f %.15g %.15g %.15g %.15g %.15g "
       "%.15g %.15g %.0f %.0f\"\n"
-      "run 1000\n";
+      "run 600\n";
   {
     std::string format;
     for (int k = 0; k < 17; ++k) format += " %.15g";

@@ -53,7 +53,7 @@ TEST(Parameters, FreeNamesMappedToRolesReadTheSameValues) {
   std::string text = replaced(replaced(paper(), "maize", "wheat"), "galvanized_steel", "steel");
   // Without [roles] the default names are looked for: every missing piece is reported at once.
   const std::string missing = error_of(text);
-  EXPECT_NE(missing.find("p.toml: materials.maize: required table is missing"), std::string::npos) << missing;
+  EXPECT_NE(missing.find("p.toml:5: materials.maize: required table is missing"), std::string::npos) << missing;
   EXPECT_NE(missing.find("materials.galvanized_steel: required table is missing"), std::string::npos) << missing;
   EXPECT_NE(missing.find("materials.wheat: not used"), std::string::npos) << missing;
   EXPECT_NE(missing.find("interactions.maize_maize: required table is missing"), std::string::npos) << missing;
