@@ -81,6 +81,7 @@ calibrate::InputFile recorded_file(const Json& entry, const fs::path& summary, c
 
 struct Choice {
   double cor = 0;
+  bool mean = false;
   std::vector<std::string> provenance;
   std::string model_identity;
 };
@@ -132,6 +133,7 @@ Choice campaign_cor(const Json& summary, const fs::path& summary_path, const Exp
       sum += e, low = std::min(low, e), high = std::max(high, e);
     }
     out.cor = sum / static_cast<double>(valued.size());
+    out.mean = true;
     out.provenance.push_back(fmt::format("COR: mean of the calibrated COR over {} of {} conditions (range {} - {}); "
                                          "--condition ANGLE:VELOCITY picks one", valued.size(), conditions.size(),
                                          io::format_double(low), io::format_double(high)));
@@ -175,7 +177,8 @@ void run_export(const ExportArgs& a) {
       in.provenance.push_back(fmt::format("COR written: {}, chosen with --cor instead of the campaign's {}",
                                           io::format_double(*cor), io::format_double(choice.cor)));
     else
-      in.provenance.push_back(fmt::format("COR written: {}, the calibrated grain-grain input COR", io::format_double(choice.cor)));
+      in.provenance.push_back(fmt::format("COR written: {}, the calibrated grain-grain input COR{}", io::format_double(choice.cor),
+                                          choice.mean ? " (the mean above)" : ""));
     if (!cor) cor = choice.cor;
     model_identity = choice.model_identity;
   } else {
@@ -205,6 +208,11 @@ void run_export(const ExportArgs& a) {
   }
   if (!(*cor > 0 && *cor <= 1)) throw InputError("--cor", 0, "", fmt::format("{} is outside (0, 1]", *cor));
   in.grain_cor = *cor;
+  if (model_identity.rfind("synthetic", 0) == 0) {
+    const std::string warning = "warning: the campaign ran a synthetic forward model (for testing): its COR calibrates nothing";
+    in.provenance.push_back(warning);
+    std::fprintf(stderr, "export: %s\n", warning.c_str());
+  }
   // The calibrated value holds for the dashpot mass rule it was calibrated with; EDEM and LIGGGHTS use the clump masses.
   if (const auto at = model_identity.find("damping="); at != std::string::npos) {
     const std::string rule = model_identity.substr(at + 8, model_identity.find(';', at) - at - 8);

@@ -209,6 +209,35 @@ TEST(Export, YadeAndEdemCarryTheParametersAndTheGrain) {
   EXPECT_EQ(rows, 42);
 }
 
+TEST(Export, TheCorWrittenIsTheConditionAskedForOrTheMeanOverTheCampaign) {
+  const fs::path dir = scratch_dir("export_choice");
+  write(dir / "conditions.csv", "impact_angle_deg,impact_velocity_m_s,kinematic_cor_mean,kinematic_cor_stdev\n"
+                                "60,0.9,0.438,0.039\n40,0.9,0.304,0.032\n");
+  // A synthetic model (F = 1.1 e_K + 0.5 (e - 1.1 e_K)) gives each condition its own value quickly.
+  const auto r = run_cordem("calibrate --conditions " + (dir / "conditions.csv").string() +
+                            " --model synthetic-affine:ratio=1.1,slope=0.5,noise=0.01 --repeats 3 --golden-iterations 1 "
+                            "--sweep-points 3 --progress none --out " + (dir / "c").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Json conditions = Json::parse(slurp(dir / "c" / "summary.json"))["conditions"];
+  const double e60 = conditions[0]["calibrated_cor"], e40 = conditions[1]["calibrated_cor"];
+  ASSERT_NE(e60, e40);
+  const auto restitution = [&](const std::string& args) {
+    const auto out = run_cordem("export --to liggghts " + (dir / "c").string() + " " + args);
+    EXPECT_EQ(out.exit_code, 0) << out.err;
+    EXPECT_NE(out.err.find("synthetic forward model"), std::string::npos) << out.err;
+    const auto at = out.out.find("coefficientRestitution peratomtypepair 2 ");
+    return at == std::string::npos ? -1.0 : std::stod(out.out.substr(at + 41));
+  };
+  EXPECT_EQ(restitution("--condition 40:0.9"), e40);
+  EXPECT_EQ(restitution("--condition 60:0.9"), e60);
+  EXPECT_NEAR(restitution(""), 0.5 * (e60 + e40), 1e-15);
+  EXPECT_EQ(restitution("--cor 0.25"), 0.25);
+  const auto unknown = run_cordem("export --to liggghts " + (dir / "c").string() + " --condition 45:0.9");
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_NE(unknown.err.find("--condition: the campaign has no condition 45:0.9 (it has 60 deg, 0.9 m/s; 40 deg, 0.9 m/s)"),
+            std::string::npos) << unknown.err;
+}
+
 TEST(Export, BadInputIsNamed) {
   const fs::path dir = scratch_dir("export_bad");
   struct Case {
