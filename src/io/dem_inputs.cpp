@@ -196,7 +196,7 @@ std::string edem_table(const DemInputs& in) {
 }
 
 std::string edem_spheres_csv(const DemInputs& in) {
-  // EDEM's particle editor imports surfaces from a CSV of centre and radius in the unit chosen at import: mm here.
+  // One sphere surface per row, centre and radius in mm (the unit chosen at import); not checked against EDEM itself.
   std::string out = "X (mm),Y (mm),Z (mm),Radius (mm)\n";
   for (std::size_t i = 0; i < in.grain.radius.size(); ++i) {
     const Vec3 c = 1e3 * in.grain.local_center[i];

@@ -38,7 +38,7 @@ std::string yade_input(const DemInputs& in);
 /// EDEM: the values under EDEM's names and units (materials, interactions, physics, time step, the particle's mass
 /// properties), as a plain table.
 std::string edem_table(const DemInputs& in);
-/// The grain's spheres as EDEM's particle import reads a CSV: X, Y, Z, Radius in mm, principal frame.
+/// The grain's spheres for EDEM's particle surfaces: X, Y, Z, Radius in mm, principal frame (docs/export.md).
 std::string edem_spheres_csv(const DemInputs& in);
 
 }  // namespace cordem::io
