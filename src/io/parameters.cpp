@@ -264,7 +264,8 @@ Parameters read_parameters(std::string_view text, const std::string& source, con
   const toml::table* sim = sub_table(&doc, "", "simulation", problems, false, 0);
   Table s(sim, "simulation", problems, 0);
   auto& ps = p.simulation;
-  const auto time_step = s.number("time_step", kPositive, false);
+  // Required: the step sets every result, and a default fitted to one grain would be silently wrong for another.
+  const auto time_step = s.number("time_step", kPositive, true);
   if (const auto r = s.number("smallest_sphere_radius", kPositive, false)) ps.smallest_sphere_radius = *r;
   ps.grid_cell_size = s.number("grid_cell_size", kPositive, false);
   ps.sample_interval_collision = s.number("sample_interval_collision", kPositive, false).value_or(ps.sample_interval_collision);
@@ -278,8 +279,7 @@ Parameters read_parameters(std::string_view text, const std::string& source, con
   if (p.grain.density > 0 && p.grain.shear_modulus > 0 && p.grain.poisson_ratio > -1 && p.grain.poisson_ratio < 0.5) {
     const double radius = rules.smallest_sphere_radius.value_or(ps.smallest_sphere_radius);
     const double rayleigh = body::rayleigh_time_step(radius, p.grain);
-    ps.time_step = time_step.value_or(kTimeStepRayleighFraction * rayleigh);
-    ps.time_step_given = time_step.has_value();
+    ps.time_step = time_step.value_or(0.0);
     const long line = sim && sim->get("time_step") ? line_of(*sim->get("time_step")) : 0;
     if (time_step && *time_step > rayleigh)
       problems.add(line, "simulation.time_step",

@@ -29,8 +29,7 @@ struct Parameters {
   body::Interaction grain_plate;
   std::string grain_grain_table, grain_plate_table;  ///< "interactions.maize_maize", as found in the file
   struct Simulation {
-    double time_step = 0;               ///< s; absent: 5 % of the grain's Rayleigh step (the paper's rule)
-    bool time_step_given = false;
+    double time_step = 0;               ///< s, required
     double smallest_sphere_radius = 1.9e-3;  ///< m, for the Rayleigh step when no grain template says better
     std::optional<double> grid_cell_size, sample_interval_other, spheres_per_grain, grain_weight;
     double sample_interval_collision = 1e-6;  ///< s
@@ -50,8 +49,5 @@ struct ParameterRules {
 /// step outside [0.1 %, 100 %] of the Rayleigh step. Every problem is collected and one InputError reports them all
 /// (the first as `file:line: key: message`, the others on the lines after it), exit status 2.
 Parameters read_parameters(std::string_view text, const std::string& source, const ParameterRules& rules = {});
-
-/// The paper's rule for the time step: 5 % of the Rayleigh step of the smallest sphere.
-inline constexpr double kTimeStepRayleighFraction = 0.05;
 
 }  // namespace cordem::io

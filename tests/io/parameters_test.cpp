@@ -108,10 +108,9 @@ TEST(Parameters, TimeStepIsCheckedAgainstTheRayleighStepOfTheGrainsSmallestSpher
   small.smallest_sphere_radius = 0.03e-3;  // 9.19e-7 s is above this sphere's Rayleigh step
   EXPECT_NE(error_of(paper(), small).find("simulation.time_step: 9.19e-07 s is above the Rayleigh time step"),
             std::string::npos) << error_of(paper(), small);
-  // Absent, the step is the paper's rule: 5 % of the Rayleigh step.
-  const std::string without = replaced(paper(), "time_step = 9.19e-7", "");
-  EXPECT_NEAR(read_parameters(without, "p.toml").simulation.time_step, 0.05 * rayleigh(1.9e-3), 1e-18);
-  EXPECT_FALSE(read_parameters(without, "p.toml").simulation.time_step_given);
+  // Required: no default could suit every grain.
+  EXPECT_NE(error_of(replaced(paper(), "time_step = 9.19e-7", "")).find("p.toml:27: simulation.time_step: required value is missing"),
+            std::string::npos);
 }
 
 }  // namespace
