@@ -12,6 +12,7 @@ packages=(
   clang-14 libclang-rt-14-dev llvm-14
   python3 python3-numpy python3-matplotlib python3-dev pybind11-dev
   chromium
+  liggghts  # LIGGGHTS 3.8: the export and analyse tests run it (skipped where absent)
 )
 for arg in "$@"; do
   case "$arg" in

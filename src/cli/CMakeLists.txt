@@ -11,6 +11,7 @@ add_library(cordem_commands OBJECT
   cmd_collide.cpp
   cmd_sweep.cpp
   cmd_view.cpp
+  cmd_export.cpp
   dem_model.cpp
 )
 target_link_libraries(cordem_commands PUBLIC cordem_core CLI11::CLI11 fmt::fmt)
