@@ -3,6 +3,7 @@
 #include "io/parameters.hpp"
 
 #include "core/error.hpp"
+#include "core/suggest.hpp"
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
@@ -98,7 +99,9 @@ class Table {
       if (known_.contains(name)) continue;
       std::string valid;
       for (const auto& s : known_) valid += (valid.empty() ? "" : ", ") + s;
-      problems_.add(line_of(v), key(name), fmt::format("unknown key (valid here: {})", valid), true);
+      const auto near = nearest_name(name, std::vector<std::string>(known_.begin(), known_.end()));
+      const std::string suggestion = near ? fmt::format("did you mean '{}'? ", *near) : std::string();
+      problems_.add(line_of(v), key(name), fmt::format("unknown key ({}valid here: {})", suggestion, valid), true);
     }
   }
 
