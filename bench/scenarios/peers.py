@@ -64,6 +64,7 @@ class Runner:
         self.cordem = os.path.abspath(args.cordem)
         self.work = os.path.abspath(args.work)
         self.scale = args.scale
+        self.codes = set(args.codes.split(","))
         self.cases = json.load(open(os.path.join(self.work, "cases.json")))
         self.ff_sets = None
         self.last_rig = None
@@ -222,6 +223,8 @@ def physics(runner, cases, friction=scenes.FRICTION):
                        stdout=subprocess.DEVNULL, env=runner.env)
         analyse("liggghts", "default", case,
                 [runner.cordem, "analyze", "--format", "liggghts", lig, "--json", "--friction", str(friction)], cwd=runner.work)
+        if "yade" not in runner.codes:
+            continue
         y = runner.run_yade(case, 1, physics=True)
         rows.append({"case": case, "code": "yade", "variant": "default",
                      "cor_kinematic_centroid": y["cor_kinematic_centroid"], "contact_duration_s": y["contact_duration_s"],
@@ -314,6 +317,7 @@ def main():
     ap.add_argument("--scale", type=float, default=1.0, help="multiplies the timed step counts (quick checks)")
     ap.add_argument("--fast-forward-key", default="simulation.fast_forward",
                     help="scene key of cordem's free-flight fast-forward (--set KEY=false/true)")
+    ap.add_argument("--codes", default="cordem,liggghts,yade", help="the codes to time (e.g. cordem,liggghts)")
     ap.add_argument("--no-physics", action="store_true")
     ap.add_argument("--revision", default="", help="cordem revision, recorded in the CSVs")
     args = ap.parse_args()
@@ -346,7 +350,7 @@ def main():
     date = datetime.date.today().isoformat()
     machine = machine_name()
     selected = args.cases.split(",")
-    plan = [(case, v) for case in selected for v in variants(runner, case)]
+    plan = [(case, v) for case in selected for v in variants(runner, case) if v[0] in runner.codes]
     runs = []
     for rep in range(args.repeats):
         for case, (code, variant, threads, fn) in plan:

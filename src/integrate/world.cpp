@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <span>
 #include <stdexcept>
 #include <tuple>
 
@@ -453,11 +454,105 @@ constexpr std::size_t kMaxFastForwardBodies = 64;
 constexpr std::uint64_t kMinFastForwardSteps = 32;
 // Fixed steps resume at least this many steps before the earliest possible contact.
 constexpr std::uint64_t kFastForwardSafetySteps = 16;
+// Largest rotation per step (rad) for which the Richardson step-angle bound below holds with its 3 % slack.
+constexpr double kMaxBoundedStepAngle = 0.01;
 
 // Smallest t >= 0 with speed t + accel t^2 / 2 = distance (distance > 0); the worst-case travel of a body.
 double time_to_travel(double distance, double speed, double accel) {
   if (accel <= 0.0) return speed > 0.0 ? distance / speed : std::numeric_limits<double>::infinity();
   return 2.0 * distance / (speed + std::sqrt(speed * speed + 2.0 * accel * distance));
+}
+
+double closing_distance(double time, double speed, double accel) { return speed * time + 0.5 * accel * time * time; }
+
+// How far a sphere can travel in free flight (docs/performance.md, "Fast-forward on the real gap").
+//
+// In free flight every body feels only its weight, so over a time t:
+// * Translation. Velocity Verlet with a constant force reproduces the parabola x0 + v0 t + g t^2/2 exactly (up to
+//   round-off), so the centres of two bodies i, j approach each other by at most |v_i - v_j| t + (a_i + a_j) t^2/2,
+//   a = |g| for a moving body and 0 for a fixed one (a fixed body does not move; its v counts as 0).
+// * Rotation. A sphere centre at rho from the centre of mass moves by at most (rotation angle) |rho|: the chord of a
+//   rotation never exceeds the arc. Without torque the angular momentum L (space frame) is conserved, by the
+//   integrators too: NO_SQUISH's free rotor is five exact rotations about body axes k, each by omega_k h =
+//   L_k h / I_k (h = dt/2, dt/2, dt, dt/2, dt/2), which leave L unchanged; so one step turns the body by at most
+//   |L| dt (1/I_1 + 1/I_2 + 1/I_3) (triangle inequality over the five). Richardson's step is the extrapolation
+//   2 q_half - q_full of two rotations by at most |omega| dt with |omega| = |I^-1 L| <= |L| / I_min; in quaternion
+//   space both lie within |omega| dt / 2 of q, so the extrapolation lies within 3 |omega| dt / 2 and, normalised,
+//   turns the body by at most 3 |omega| dt (1 + 3 |omega| dt): 3.1 |L| dt / I_min while |omega| dt <= 0.01.
+//   A single sphere sits at its centre of mass: its rotation moves no sphere centre.
+// Summing, the gap between any sphere of body i and any sphere of body j (or a wall) shrinks by at most
+// (|v_i - v_j| + w_i rho_i + w_j rho_j) t + (a_i + a_j) t^2 / 2 with w the spin bound above and rho the largest
+// sphere-centre distance of each body. While the real gap (the closest distance between the two sphere sets, a
+// lower bound of it, less the proximity margin and a round-off allowance) exceeds that, no contact can start,
+// and fixed steps resume kFastForwardSafetySteps before the earliest time one could. The bounding spheres give a
+// second valid bound that ignores rotation (they contain the body whatever its orientation); each pair keeps the
+// longer of the two.
+// Worst-case free-flight motion of one body: velocity (zero if fixed), acceleration bound, a bound on its rotation
+// per unit time (rad/s; infinite where none is proven) and the largest sphere-centre distance from its centre of mass.
+struct FlightBound {
+  Vec3 velocity = Vec3::Zero();
+  double accel = 0;
+  double spin = 0;
+  double arm = 0;
+};
+
+FlightBound flight_bound(const body::BodyStore& bodies, std::size_t b, const body::Shape& s, const WorldConfig& config) {
+  if (bodies.fixed[b]) return {};
+  FlightBound f;
+  f.velocity = bodies.velocity[b];
+  f.accel = config.gravity.norm();
+  for (const Vec3& c : s.local_center) f.arm = std::max(f.arm, c.norm());
+  if (f.arm == 0.0) return f;
+  const Vec3& inertia = bodies.principal_inertia[b];
+  if (s.radius.size() > 1 && config.clump_integrator == contact::ClumpIntegrator::no_squish) {
+    double inverse_moments = 0;
+    for (int k = 0; k < 3; ++k)
+      if (inertia[k] > 0.0) inverse_moments += 1.0 / inertia[k];
+    const double l = no_squish_body_momentum(to_quat4(bodies.orientation[b]), bodies.rotor_momentum[b]).norm();
+    f.spin = l * inverse_moments;
+  } else {
+    f.spin = 3.1 * bodies.angular_momentum(b).norm() / inertia.minCoeff();
+    if (f.spin * config.time_step > kMaxBoundedStepAngle) f.spin = std::numeric_limits<double>::infinity();
+  }
+  // Conservation holds up to round-off: a relative 1e-9 covers it for 1e7 steps.
+  f.spin *= 1.0 + 1e-9;
+  return f;
+}
+
+// One body's spheres in space and its bounding sphere.
+struct SphereSet {
+  std::span<const Vec3> centres;
+  std::span<const double> radii;
+  Vec3 centre;
+  double bound;
+};
+
+// A lower bound of the closest distance between the sphere surfaces of two bodies, exact below threshold (threshold
+// when no pair is closer). The gap of any pair involving sphere k of body a is at least k's gap to b's bounding
+// sphere, which holds all of b's spheres: pairs with either sphere's bound above the threshold are at least that
+// far apart; the others are measured, closest candidates first, until no candidate can beat the closest pair found.
+double sphere_set_gap(const SphereSet& a, const SphereSet& b, double threshold) {
+  thread_local std::vector<std::pair<double, std::uint32_t>> near_a, near_b;
+  const auto near_spheres = [&](const SphereSet& set, const SphereSet& other, auto& out) {
+    out.clear();
+    for (std::uint32_t k = 0; k < set.centres.size(); ++k) {
+      const double bound = (set.centres[k] - other.centre).norm() - set.radii[k] - other.bound;
+      if (bound < threshold) out.emplace_back(bound, k);
+    }
+    std::sort(out.begin(), out.end());
+  };
+  near_spheres(a, b, near_a);
+  if (near_a.empty()) return threshold;
+  near_spheres(b, a, near_b);
+  double best = threshold;
+  for (const auto& [bound_a, i] : near_a) {
+    if (bound_a >= best) break;
+    for (const auto& [bound_b, j] : near_b) {
+      if (bound_b >= best) break;
+      best = std::min(best, (a.centres[i] - b.centres[j]).norm() - a.radii[i] - b.radii[j]);
+    }
+  }
+  return best;
 }
 }  // namespace
 
@@ -465,33 +560,85 @@ std::uint64_t World::free_flight_steps(std::uint64_t max_steps) const {
   if (!config_.fast_forward || max_steps < kMinFastForwardSteps || !contacts_.empty()) return 0;
   if (bodies_.size() > kMaxFastForwardBodies) return 0;
   const double dt = config_.time_step;
-  const double g = config_.gravity.norm();
   const double margin = config_.fast_forward_margin;
-  double horizon = static_cast<double>(max_steps + kFastForwardSafetySteps) * dt;
-  const auto speed = [&](std::size_t b) { return bodies_.fixed[b] ? 0.0 : bodies_.velocity[b].norm(); };
-  const auto accel = [&](std::size_t b) { return bodies_.fixed[b] ? 0.0 : g; };
+  const double wanted = static_cast<double>(max_steps + kFastForwardSafetySteps) * dt;
+  // Positions carry round-off of about one ulp per step; this many ulps of the coordinates cover the horizon.
+  const double roundoff_ulps = 4.0 * static_cast<double>(max_steps + kFastForwardSafetySteps);
+  double horizon = wanted;
+  thread_local std::vector<FlightBound> bound;
+  bound.resize(bodies_.size());
+  for (std::size_t b = 0; b < bodies_.size(); ++b) bound[b] = flight_bound(bodies_, b, shapes_[bodies_.shape[b]], config_);
+  const auto sphere_set = [&](std::size_t b) {
+    const std::size_t first = body_first_sphere_[b], count = shapes_[bodies_.shape[b]].radius.size();
+    return SphereSet{std::span(sphere_center_).subspan(first, count), std::span(sphere_radius_).subspan(first, count),
+                     bodies_.position[b], body_bound_[b]};
+  };
+  const auto roundoff = [&](const Vec3& x, double extent) {
+    return roundoff_ulps * std::numeric_limits<double>::epsilon() * (x.cwiseAbs().maxCoeff() + extent);
+  };
+
   for (std::size_t i = 0; i < bodies_.size(); ++i)
     for (std::size_t j = i + 1; j < bodies_.size(); ++j) {
       if (bodies_.fixed[i] && bodies_.fixed[j]) continue;
-      const double gap = (bodies_.position[i] - bodies_.position[j]).norm() - body_bound_[i] - body_bound_[j] - margin;
-      if (gap <= 0.0) return 0;
-      horizon = std::min(horizon, time_to_travel(gap, speed(i) + speed(j), accel(i) + accel(j)));
+      const FlightBound &fi = bound[i], &fj = bound[j];
+      const double speed = (fi.velocity - fj.velocity).norm(), accel = fi.accel + fj.accel;
+      const double slack = margin + roundoff(bodies_.position[i], body_bound_[i]) + roundoff(bodies_.position[j], body_bound_[j]);
+      const double centre_gap = (bodies_.position[i] - bodies_.position[j]).norm() - body_bound_[i] - body_bound_[j] - slack;
+      const double by_bounds = centre_gap > 0.0 ? time_to_travel(centre_gap, speed, accel) : 0.0;
+      if (by_bounds >= horizon) continue;
+      const double sphere_speed = speed + fi.spin * fi.arm + fj.spin * fj.arm;
+      if (!std::isfinite(sphere_speed)) {
+        if (by_bounds <= 0.0) return 0;
+        horizon = by_bounds;
+        continue;
+      }
+      const double reach = closing_distance(horizon, sphere_speed, accel) + slack;
+      const double found = sphere_set_gap(sphere_set(i), sphere_set(j), reach);
+      if (found >= reach) continue;  // no sphere pair can close its gap within the horizon
+      const double gap = found - slack;
+      if (gap <= 0.0 && by_bounds <= 0.0) return 0;
+      horizon = std::min(horizon, std::max(by_bounds, gap > 0.0 ? time_to_travel(gap, sphere_speed, accel) : 0.0));
     }
+
   thread_local std::vector<contact::WallHit> hits;
+  thread_local std::vector<std::pair<std::uint32_t, contact::WallHit>> sphere_hits;
+  thread_local std::vector<double> search_radius;
   for (std::size_t b = 0; b < bodies_.size(); ++b) {
     if (bodies_.fixed[b]) continue;
-    const double v = speed(b), reach = v * horizon + 0.5 * g * horizon * horizon;
-    // Walls within the reach of the body's bounding sphere over the horizon; their nearest point bounds the flight.
-    const double search = body_bound_[b] + margin + reach;
+    const FlightBound& f = bound[b];
+    const double v = f.velocity.norm();
+    const double slack = margin + roundoff(bodies_.position[b], body_bound_[b]);
+    const double sphere_speed = v + f.spin * f.arm;
+    const std::uint32_t first = body_first_sphere_[b];
+    const std::size_t count = shapes_[bodies_.shape[b]].radius.size();
     for (std::size_t w = 0; w < walls_.size(); ++w) {
+      // Walls within the reach of the body's bounding sphere over the horizon; their nearest point bounds the flight.
+      const double search = body_bound_[b] + slack + closing_distance(horizon, v, f.accel);
       hits.clear();
       contact::sphere_wall_contacts(bodies_.position[b], search, walls_[w], wall_grids_[w].get(), hits);
       if (hits.empty()) continue;
       double deepest = 0;
       for (const auto& h : hits) deepest = std::max(deepest, h.overlap);
-      const double clearance = search - deepest - body_bound_[b] - margin;
-      if (clearance <= 0.0) return 0;
-      horizon = std::min(horizon, time_to_travel(clearance, v, g));
+      const double clearance = search - deepest - body_bound_[b] - slack;
+      const double by_bounds = clearance > 0.0 ? time_to_travel(clearance, v, f.accel) : 0.0;
+      if (by_bounds >= horizon) continue;
+      if (!std::isfinite(sphere_speed) || count == 1) {
+        if (by_bounds <= 0.0) return 0;
+        horizon = by_bounds;
+        continue;
+      }
+      // The spheres themselves: each one's distance to the wall, searched as far as the horizon's reach.
+      const double reach = closing_distance(horizon, sphere_speed, f.accel) + slack;
+      search_radius.assign(sphere_radius_.begin() + first, sphere_radius_.begin() + first + static_cast<std::ptrdiff_t>(count));
+      for (double& r : search_radius) r += reach;
+      sphere_hits.clear();
+      contact::spheres_wall_contacts(std::span(sphere_center_).subspan(first, count), search_radius, walls_[w],
+                                     wall_grids_[w].get(), sphere_hits);
+      if (sphere_hits.empty()) continue;  // no sphere within the horizon's reach of the wall
+      double gap = reach - slack;
+      for (const auto& [k, h] : sphere_hits) gap = std::min(gap, reach - h.overlap - slack);
+      if (gap <= 0.0 && by_bounds <= 0.0) return 0;
+      horizon = std::min(horizon, std::max(by_bounds, gap > 0.0 ? time_to_travel(gap, sphere_speed, f.accel) : 0.0));
     }
   }
   const double whole_steps = std::floor(horizon / dt) - static_cast<double>(kFastForwardSafetySteps);
@@ -502,14 +649,47 @@ std::uint64_t World::free_flight_steps(std::uint64_t max_steps) const {
 void World::fast_forward(std::uint64_t steps) {
   // No contact can act, so every step's force is the weight and its torque zero, as compute_forces() would find
   // them: the bodies are moved by the integrator's own update (velocity Verlet, exact for the parabola; the
-  // free-rotor sequence for clumps) without detecting contacts, so the flight is bit-identical to fixed steps
-  // and costs a few per cent of them.
+  // free-rotor sequence for clumps) without detecting contacts, so the flight is bit-identical to fixed steps.
+  // NO_SQUISH clumps take the same arithmetic as first_half() and second_half() without what a torque-free
+  // step leaves unchanged or overwrites (the zero kicks, the angular velocity of every step but the last), and
+  // step side by side so the CPU overlaps their rotor sequences.
+  const double dt = config_.time_step;
+  struct Rotor {
+    std::size_t body;
+    Quat4 q;
+    Vec3 first_kick, second_kick;
+  };
+  thread_local std::vector<Rotor> rotors;
+  rotors.clear();
   for (std::size_t b = 0; b < bodies_.size(); ++b) {
     if (bodies_.fixed[b]) continue;
+    const bool rotor = shapes_[bodies_.shape[b]].radius.size() > 1 &&
+                       config_.clump_integrator == contact::ClumpIntegrator::no_squish && bodies_.torque[b].isZero(0.0);
+    if (rotor) {
+      const double inv_m = 1.0 / bodies_.mass[b];
+      rotors.push_back({b, to_quat4(bodies_.orientation[b]), (0.5 * dt * inv_m) * bodies_.force[b],
+                        (0.5 * dt / bodies_.mass[b]) * bodies_.force[b]});
+      continue;
+    }
     for (std::uint64_t k = 0; k < steps; ++k) {
       first_half(b);
       second_half(b);
     }
+  }
+  for (std::uint64_t k = 0; k < steps; ++k)
+    for (Rotor& r : rotors) {
+      Vec3& v = bodies_.velocity[r.body];
+      v += r.first_kick;
+      bodies_.position[r.body] += dt * v;
+      v += r.second_kick;
+      no_squish_free_rotation(r.q, bodies_.rotor_momentum[r.body], bodies_.principal_inertia[r.body], dt);
+      r.q.normalize();
+    }
+  for (const Rotor& r : rotors) {
+    bodies_.orientation[r.body] = to_quat(r.q);
+    const Vec3 wb = no_squish_body_momentum(r.q, bodies_.rotor_momentum[r.body])
+                        .cwiseQuotient(bodies_.principal_inertia[r.body].cwiseMax(1e-300));
+    bodies_.angular_velocity[r.body] = bodies_.orientation[r.body] * wb;
   }
   update_spheres();
   compute_forces();

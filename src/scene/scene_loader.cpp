@@ -11,6 +11,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <map>
@@ -170,6 +171,47 @@ Vec3 unit_vector(const TomlReader& r, const std::string& key) {
   const Vec3 v = r.vec3(key);
   if (v.norm() < 1e-12) r.fail_at(*r.node(key), key, "vector has zero length");
   return v.normalized();
+}
+
+/// Largest distance a body's sphere centre may travel in one time step, as a fraction of the body's smallest
+/// sphere radius R. Why 1 %: a Hertz impact at normal speed v lasts t_c = 2.94 delta_max / v (Johnson 1985,
+/// §11.4), so it gets N = t_c / dt = 2.94 (delta_max / R) / (v dt / R) steps. Hertz's small-strain law holds
+/// to delta_max of about 0.1 R at the most, and a contact resolved by the usual fraction of the Rayleigh step
+/// takes a few tens of steps: N >= 30 at delta_max = 0.1 R needs v dt <= 2.94 * 0.1 / 30 R, about 0.01 R. A
+/// faster body is under-resolved whatever its material (a stiffer one, with a smaller delta_max, even more),
+/// and at v dt >= 2 R a sphere can pass through another without any step seeing the overlap.
+constexpr double kMaxStepTravelFraction = 0.01;
+
+// A body fast enough to cross a sizeable part of its smallest sphere in one step cannot have its contacts resolved
+// (kMaxStepTravelFraction says why): refused rather than run to a silently wrong result. A sphere centre moves
+// at most (|v| + |omega| rho_max) dt in a step, rho_max the largest distance of a sphere centre from the centre of mass.
+void check_step_travel(const TomlReader& r, const body::Shape& shape, const Vec3& v, const Vec3& w, double dt) {
+  const double radius = shape.min_radius();
+  double rho_max = 0;
+  for (const Vec3& c : shape.local_center) rho_max = std::max(rho_max, c.norm());
+  const double limit = kMaxStepTravelFraction * radius;
+  const double by_translation = v.norm() * dt, by_rotation = w.norm() * rho_max * dt;
+  if (by_translation + by_rotation <= limit) return;
+  const std::string why = fmt::format(
+      "a Hertz contact needs tens of steps, so no sphere may travel more than {:g} % of the body's smallest sphere "
+      "radius ({:g} m) in one step; lower the speed or the time step",
+      100 * kMaxStepTravelFraction, radius);
+  if (by_rotation <= 0.5 * limit || by_translation > by_rotation) {
+    const double allowed = std::max(0.0, limit - by_rotation) / dt;
+    r.fail_at(*r.node("velocity"), "velocity",
+              fmt::format("{:g} m/s moves the body {:g} m in a time step of {:g} s{}, above the limit of {:g} m "
+                          "({:g} m/s at this step): {}",
+                          v.norm(), by_translation, dt,
+                          by_rotation > 0 ? fmt::format(" (its spin adds {:g} m)", by_rotation) : std::string(),
+                          limit, allowed, why));
+  }
+  const double allowed = std::max(0.0, limit - by_translation) / (rho_max * dt);
+  r.fail_at(*r.node("angular_velocity"), "angular_velocity",
+            fmt::format("{:g} rad/s turns the body's outermost sphere centre ({:g} m from the centre of mass) by {:g} m "
+                        "in a time step of {:g} s{}, above the limit of {:g} m ({:g} rad/s at this step): {}",
+                        w.norm(), rho_max, by_rotation, dt,
+                        by_translation > 0 ? fmt::format(" (its translation adds {:g} m)", by_translation) : std::string(),
+                        limit, allowed, why));
 }
 
 void read_walls(const toml::array& arr, const std::map<std::string, body::MaterialId>& material_ids, World& world,
@@ -381,6 +423,8 @@ Scene build_scene(toml::table& doc, const Context& ctx) {
     Quat q;
     std::int64_t id;
     bool fixed;
+    const toml::table* table;  // for messages naming the body's keys
+    std::string prefix;
   };
   std::vector<PendingBody> pending;
   std::map<double, body::TemplateId> sphere_templates;
@@ -394,6 +438,8 @@ Scene build_scene(toml::table& doc, const Context& ctx) {
     if (!t) throw InputError(ctx.file, static_cast<long>(n.source().begin.line), prefix, "expected a table");
     TomlReader r(*t, prefix, ctx.file);
     PendingBody b;
+    b.table = t;
+    b.prefix = prefix;
     b.id = r.integer("id", static_cast<std::int64_t>(index));
     if (!seen_ids.insert(b.id).second) r.fail_at(n, "id", fmt::format("duplicate body id {}", b.id));
     const std::string mat = r.string("material");
@@ -460,6 +506,8 @@ Scene build_scene(toml::table& doc, const Context& ctx) {
                             scene.duration, config.time_step, steps, kMaxSteps));
   }
   sim.reject_unknown_keys();
+  for (const auto& b : pending)
+    if (!b.fixed) check_step_travel(TomlReader(*b.table, b.prefix, ctx.file), shapes[b.shape], b.v, b.w, config.time_step);
 
   double max_radius = 0;
   for (const auto& b : pending) max_radius = std::max(max_radius, shapes[b.shape].max_radius());

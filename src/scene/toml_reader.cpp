@@ -10,6 +10,11 @@
 
 namespace cordem::scene {
 
+namespace {
+// The source name of values parsed from --set: their errors name the flag, not the scene file.
+constexpr std::string_view kOverrideSource = "--set";
+}  // namespace
+
 TomlReader::TomlReader(const toml::table& table, std::string prefix, std::string file)
     : table_(table), prefix_(std::move(prefix)), file_(std::move(file)) {}
 
@@ -20,8 +25,8 @@ void TomlReader::fail(const std::string& key, const std::string& message) const 
 }
 
 void TomlReader::fail_at(const toml::node& node, const std::string& key, const std::string& message) const {
-  // Nodes set by --set overrides have no source line.
-  const bool from_override = node.source().path && node.source().path->empty();
+  // Nodes set by --set overrides are parsed under the source name kOverrideSource (apply_override).
+  const bool from_override = node.source().path && *node.source().path == kOverrideSource;
   throw InputError(from_override ? std::string("--set") : file_, from_override ? 0 : line_of(node), full_key(key),
                    message);
 }
@@ -130,11 +135,11 @@ void apply_override(toml::table& doc, const std::string& assignment) {
   const std::string value_text = assignment.substr(eq + 1);
   toml::table parsed;
   try {
-    parsed = toml::parse("v = " + value_text, std::string_view(""));
+    parsed = toml::parse("v = " + value_text, kOverrideSource);
   } catch (const toml::parse_error&) {
     // Bare words are strings: --set contact.rolling=none.
     try {
-      parsed = toml::parse("v = \"" + value_text + "\"", std::string_view(""));
+      parsed = toml::parse("v = \"" + value_text + "\"", kOverrideSource);
     } catch (const toml::parse_error& e) {
       throw InputError("--set", 0, path, fmt::format("cannot parse value '{}': {}", value_text, e.description()));
     }

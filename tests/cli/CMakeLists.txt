@@ -29,6 +29,11 @@ cordem_test_binary(cordem_cli_sweep_tests
   DEPS cordem_core nlohmann_json::nlohmann_json fmt::fmt
   LABELS cli)
 add_dependencies(cordem_cli_sweep_tests cordem)
+cordem_test_binary(cordem_cli_step_travel_tests
+  SOURCES step_travel_test.cpp
+  DEPS cordem_core
+  LABELS cli)
+add_dependencies(cordem_cli_step_travel_tests cordem)
 if(CORDEM_HAVE_MPI)
   # Runs mpirun with 1 to 3 ranks (docs/cluster.md); only where the farm is built.
   if(MPIEXEC_EXECUTABLE)
