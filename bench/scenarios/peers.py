@@ -59,12 +59,25 @@ def timed(cmd, cwd=None, env=None):
     return p.stdout, wall, int(m.group(1)) if m else None
 
 
+def task_clock_s(cmd, cwd=None, env=None):
+    """CPU seconds of a whole process (perf stat task-clock; None without perf)."""
+    if not shutil.which("perf"):
+        return None
+    p = subprocess.run(["perf", "stat", "-x,", "-e", "task-clock"] + cmd, cwd=cwd, env=env, stdout=subprocess.DEVNULL,
+                       stderr=subprocess.PIPE, text=True)
+    m = re.search(r"^([0-9.]+),msec,task-clock", p.stderr, re.M)
+    return float(m.group(1)) / 1000.0 if p.returncode == 0 and m else None
+
+
 class Runner:
     def __init__(self, args):
         self.cordem = os.path.abspath(args.cordem)
         self.work = os.path.abspath(args.work)
         self.scale = args.scale
         self.codes = set(args.codes.split(","))
+        self.baseline = os.path.abspath(args.baseline) if args.baseline else None
+        self.exact_free_flight = False
+        self.cpu = args.cpu
         self.cases = json.load(open(os.path.join(self.work, "cases.json")))
         self.ff_sets = None
         self.last_rig = None
@@ -89,19 +102,35 @@ class Runner:
 
     # One timed run per call; each returns run_s (the stepping only), steps, sim_s and rss_kb.
 
-    def run_cordem(self, case, threads, sets):
+    def detect_exact_free_flight(self):
+        """True if this cordem knows simulation.exact_free_flight (one exact step per fast-forward)."""
+        scene = os.path.join(self.work, "cordem_spheres_physics.toml")
+        out = os.path.join(self.work, "out", "probe")
+        shutil.rmtree(out, ignore_errors=True)
+        p = subprocess.run([self.cordem, "simulate", scene, "--out", out, "--quiet", "--set",
+                            "simulation.exact_free_flight=true", "--set", "output.bodies=false", "--set",
+                            "output.contacts=false"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        return p.returncode == 0
+
+    def run_cordem(self, case, threads, sets, binary=None):
         steps = self.steps(case)
         scene = os.path.join(self.work, f"cordem_{case}.toml")
         out = os.path.join(self.work, "out", f"cordem_{case}")
         shutil.rmtree(out, ignore_errors=True)
-        cmd = [self.cordem, "simulate", scene, "--out", out, "--quiet", "--set", f"simulation.threads={threads}"]
+        cmd = [binary or self.cordem, "simulate", scene, "--out", out, "--quiet", "--set", f"simulation.threads={threads}"]
         for s in sets:
             cmd += ["--set", s]
         _, _, rss = timed(cmd, env=self.env)
         summary = json.load(open(os.path.join(out, "summary.json")))
         contacts = summary["contact_rows"] / summary["samples"] if summary.get("contact_rows") else None
+        cpu = summary.get("cpu_s")
+        if cpu is None and self.cpu:
+            # An engine without cpu_s: the loop's CPU is the whole process's less a one-step run's (the set-up).
+            full = task_clock_s(cmd, env=self.env)
+            one = task_clock_s(cmd + ["--set", f"simulation.duration={self.cases[case]['time_step']!r}"], env=self.env)
+            cpu = full - one if full is not None and one is not None else None
         return {"run_s": summary["wall_s"], "steps": summary["steps"], "sim_s": summary["end_time"], "rss_kb": rss,
-                "contacts": contacts}
+                "contacts": contacts, "cpu_s": cpu}
 
     def run_liggghts(self, case, procs):
         steps = self.steps(case)
@@ -114,9 +143,16 @@ class Runner:
             raise RuntimeError(f"LIGGGHTS printed no loop time:\n{text[-3000:]}")
         run_s, _, n = loops[-1]
         contacts = re.findall(r"^\s*\d+\s+\d+\s+([0-9.eE+-]+)\s*$", text, re.M)
+        cpu = None
+        if self.cpu and procs == 1:
+            # The loop's CPU: the whole process's less that of the same input with a one-step second run (set-up).
+            full = task_clock_s(cmd, cwd=self.work, env=self.env)
+            one = task_clock_s(["liggghts", "-in", f"in.{case}_setup", "-log", "none", "-echo", "none"], cwd=self.work,
+                               env=self.env) if os.path.exists(os.path.join(self.work, f"in.{case}_setup")) else None
+            cpu = (full - one) * steps / int(n) if full is not None and one is not None else None
         # The timed run is the second `run`: steps - 1; scale to the full count for a per-step figure.
         return {"run_s": float(run_s) * steps / int(n), "steps": steps, "sim_s": steps * self.cases[case]["time_step"],
-                "rss_kb": rss, "contacts": float(contacts[-1]) / 2 if contacts else None}
+                "rss_kb": rss, "contacts": float(contacts[-1]) / 2 if contacts else None, "cpu_s": cpu}
 
     def run_yade(self, case, threads, physics=False):
         steps = PHYSICS_STEPS[case] if physics else self.steps(case)
@@ -161,8 +197,13 @@ def variants(runner, case):
             off, on = runner.ff_sets
             out.append(("cordem", "fast_forward_off", 1, lambda: runner.run_cordem(case, 1, off)))
             out.append(("cordem", "fast_forward_on", 1, lambda: runner.run_cordem(case, 1, on)))
+            if runner.exact_free_flight:
+                out.append(("cordem", "exact_free_flight", 1,
+                            lambda: runner.run_cordem(case, 1, on + ["simulation.exact_free_flight=true"])))
         else:
             out.append(("cordem", "default", 1, lambda: runner.run_cordem(case, 1, [])))
+        if runner.baseline:  # another cordem build, its default settings, in the same run
+            out.append(("cordem", "baseline", 1, lambda: runner.run_cordem(case, 1, [], binary=runner.baseline)))
         out.append(("liggghts", "serial", 1, lambda: runner.run_liggghts(case, 1)))
         out.append(("yade", "serial", 1, lambda: runner.run_yade(case, 1)))
     elif case.startswith("bulk"):
@@ -318,6 +359,9 @@ def main():
     ap.add_argument("--fast-forward-key", default="simulation.fast_forward",
                     help="scene key of cordem's free-flight fast-forward (--set KEY=false/true)")
     ap.add_argument("--codes", default="cordem,liggghts,yade", help="the codes to time (e.g. cordem,liggghts)")
+    ap.add_argument("--cpu", action="store_true",
+                    help="also measure the loops' CPU seconds (cordem's cpu_s, else perf stat differences)")
+    ap.add_argument("--baseline", help="a second cordem binary (e.g. the previous revision), timed in the same run")
     ap.add_argument("--no-physics", action="store_true")
     ap.add_argument("--revision", default="", help="cordem revision, recorded in the CSVs")
     args = ap.parse_args()
@@ -337,6 +381,9 @@ def main():
         steps = max(10, int(STEPS[case] * args.scale))
         if case != "rig":  # cordem's rig is `cordem collide`
             scenes.cordem_scene(args.work, case, info, steps)
+        if args.cpu and case in ("spheres", "clumps"):  # the same input with a one-step timed run: its set-up CPU
+            scenes.liggghts_input(args.work, case, info, 2)
+            os.replace(os.path.join(args.work, f"in.{case}"), os.path.join(args.work, f"in.{case}_setup"))
         scenes.liggghts_input(args.work, case, info, steps)
         if case in PHYSICS_STEPS:
             scenes.cordem_scene(args.work, case, info, PHYSICS_STEPS[case], physics=True)
@@ -345,6 +392,7 @@ def main():
             scenes.liggghts_input(args.work, case, info, steps, physics=True)
     runner = Runner(args)
     ff = runner.detect_fast_forward(args.fast_forward_key)
+    runner.exact_free_flight = runner.detect_exact_free_flight()
     print(f"fast-forward switch {args.fast_forward_key}: {'found' if ff else 'not in this cordem; one cordem setting timed'}")
 
     date = datetime.date.today().isoformat()
@@ -376,7 +424,7 @@ def main():
              "repeats": len(mine), "median_run_s": statistics.median(r["run_s"] for r in mine),
              "median_rss_kb": statistics.median(r["rss_kb"] for r in mine) if mine[0]["rss_kb"] else None,
              "median_load1": statistics.median(r["load1_before"] for r in mine)}
-        for key in ("ns_per_step", "ns_per_particle_step", "wall_per_simulated_s", "steps"):
+        for key in ("ns_per_step", "ns_per_particle_step", "wall_per_simulated_s", "steps", "cpu_s"):
             if mine[0].get(key) is not None:
                 s[key] = statistics.median(r[key] for r in mine)
         summary.append(s)
@@ -387,26 +435,29 @@ def main():
         for p in summary:
             if p["case"] == s["case"] and p["code"] != "cordem" and p["threads"] == s["threads"]:
                 s[f"ratio_vs_{p['code']}"] = s["wall_per_simulated_s"] / p["wall_per_simulated_s"]
+                if s.get("cpu_s") and p.get("cpu_s"):
+                    s[f"cpu_ratio_vs_{p['code']}"] = s["cpu_s"] / p["cpu_s"]
 
     os.makedirs(args.results, exist_ok=True)
     stem = os.path.join(args.results, f"peers_{date}")
-    run_cols = ["date", "machine", "revision", "case", "code", "variant", "threads", "repeat", "steps", "sim_s", "run_s",
+    run_cols = ["date", "machine", "revision", "case", "code", "variant", "threads", "repeat", "steps", "sim_s", "run_s", "cpu_s",
                 "ns_per_step", "ns_per_particle_step", "wall_per_simulated_s", "process_s", "rss_kb", "contacts",
                 "load1_before"]
     write_csv(stem + "_runs.csv", runs, run_cols)
     sum_cols = ["date", "machine", "revision", "case", "code", "variant", "threads", "repeats", "steps", "median_run_s", "ns_per_step",
-                "ns_per_particle_step", "wall_per_simulated_s", "ratio_vs_liggghts", "ratio_vs_yade", "median_rss_kb",
+                "ns_per_particle_step", "wall_per_simulated_s", "ratio_vs_liggghts", "ratio_vs_yade", "cpu_s",
+                "cpu_ratio_vs_liggghts", "median_rss_kb",
                 "median_load1"]
     write_csv(stem + "_summary.csv", summary, sum_cols)
 
     print(f"\n{'case':8s} {'code':8s} {'variant':18s} {'thr':>3s} {'median s':>9s} {'ns/step':>10s} {'ns/p-step':>9s} "
-          f"{'/LIGGGHTS':>9s} {'/Yade':>8s}")
+          f"{'/LIGGGHTS':>9s} {'/Yade':>8s} {'cpu s':>9s} {'cpu/LIG':>9s}")
     for s in summary:
         def fmt(key, spec):
             return format(s[key], spec) if s.get(key) is not None else "-".rjust(int(spec.split(".")[0]))
         print(f"{s['case']:8s} {s['code']:8s} {s['variant']:18s} {s['threads']:3d} {s['median_run_s']:9.4f} "
               f"{fmt('ns_per_step', '10.1f')} {fmt('ns_per_particle_step', '9.1f')} {fmt('ratio_vs_liggghts', '9.4f')} "
-              f"{fmt('ratio_vs_yade', '8.4f')}")
+              f"{fmt('ratio_vs_yade', '8.4f')} {fmt('cpu_s', '9.4f')} {fmt('cpu_ratio_vs_liggghts', '9.4f')}")
 
     memory = memory_rows(summary, runs, cases)
     for r in memory:

@@ -12,9 +12,16 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 
 namespace cordem::cli {
 namespace {
+
+double thread_cpu_seconds() {
+  timespec t{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 struct SimulateOptions {
   std::string scene;
@@ -26,8 +33,11 @@ struct SimulateOptions {
 void run_simulate(const SimulateOptions& o) {
   // Everything is validated before the output folder is touched: bad input leaves no partial output.
   scene::Scene s = scene::load_scene(o.scene, o.overrides);
-  const auto start = std::chrono::steady_clock::now();
   scene::Recorder recorder(s, o.out);
+  // The loop is timed without the output folder's set-up (its file system latency is not the engine's), in wall
+  // time and in this thread's CPU time (what a loaded machine does not inflate).
+  const auto start = std::chrono::steady_clock::now();
+  const double cpu_start = thread_cpu_seconds();
   integrate::World& world = *s.world;
   if (!s.initial_checkpoint) recorder.after_step(world);
   const double dt = world.config().time_step;
@@ -38,7 +48,7 @@ void run_simulate(const SimulateOptions& o) {
     recorder.after_step(world);
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  recorder.finish(world, wall);
+  recorder.finish(world, wall, thread_cpu_seconds() - cpu_start);
   if (!o.quiet)
     std::printf("%s\n", fmt::format("simulated {:.6g} s in {} steps of {:.6g} s ({} taken, {} samples, {:.3g} s wall) -> {}",
                                     world.time(), world.steps(), world.config().time_step, world.steps_taken(), recorder.samples(), wall,

@@ -2,7 +2,9 @@
 // SPDX-FileCopyrightText: cordem developers
 #include "integrate/rotation.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 namespace cordem::integrate {
 
@@ -58,6 +60,30 @@ void no_squish_free_rotation(Quat4& q, Quat4& p, const Vec3& principal_inertia, 
   free_rotor(1, principal_inertia.x(), dt, q, p);
   free_rotor(2, principal_inertia.y(), h, q, p);
   free_rotor(3, principal_inertia.z(), h, q, p);
+}
+
+namespace {
+// A symmetric step of order `order` from three of order - 2: h g, h (1 - 2 g), h g with g = 1 / (2 - 2^(1/(order-1)))
+// (Yoshida 1990); order 2 is the free-rotor sequence itself.
+void composed_free_rotation(int order, Quat4& q, Quat4& p, const Vec3& principal_inertia, double h) {
+  if (order <= 2) return no_squish_free_rotation(q, p, principal_inertia, h);
+  const double g = 1.0 / (2.0 - std::pow(2.0, 1.0 / (order - 1)));
+  composed_free_rotation(order - 2, q, p, principal_inertia, g * h);
+  composed_free_rotation(order - 2, q, p, principal_inertia, (1.0 - 2.0 * g) * h);
+  composed_free_rotation(order - 2, q, p, principal_inertia, g * h);
+}
+}  // namespace
+
+void torque_free_rotation(Quat4& q, Quat4& p, const Vec3& principal_inertia, double t, double spin_bound) {
+  // Eighth order: a sub-step turning the body by 0.01 rad errs by about 0.01^9 (relative), far below round-off.
+  constexpr double kSubStepAngle = 0.01;
+  const double angle = spin_bound * t;
+  const auto n = static_cast<std::uint64_t>(std::max(1.0, std::ceil(angle / kSubStepAngle)));
+  const double h = t / static_cast<double>(n);
+  for (std::uint64_t k = 0; k < n; ++k) {
+    composed_free_rotation(8, q, p, principal_inertia, h);
+    q.normalize();
+  }
 }
 
 Vec3 no_squish_body_momentum(const Quat4& q, const Quat4& p) {

@@ -24,6 +24,11 @@ void no_squish_kick(const Quat4& q, Quat4& p, const Vec3& torque_body, double ha
 /// Free-rotor sequence R3(dt/2) R2(dt/2) R1(dt) R2(dt/2) R3(dt/2); moments may be zero (that axis is skipped).
 void no_squish_free_rotation(Quat4& q, Quat4& p, const Vec3& principal_inertia, double dt);
 
+/// Torque-free rotation over a time t, to round-off: the free-rotor sequence composed to eighth order (Yoshida's
+/// triple jumps) over sub-steps that turn the body by at most 0.01 rad, from spin_bound (rad/s, at least |omega|).
+/// q is normalised after every sub-step.
+void torque_free_rotation(Quat4& q, Quat4& p, const Vec3& principal_inertia, double t, double spin_bound);
+
 /// Body-frame angular momentum L_b = 1/2 vec(q* (x) p).
 Vec3 no_squish_body_momentum(const Quat4& q, const Quat4& p);
 

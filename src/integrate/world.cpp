@@ -456,6 +456,8 @@ constexpr std::uint64_t kMinFastForwardSteps = 32;
 constexpr std::uint64_t kFastForwardSafetySteps = 16;
 // Largest rotation per step (rad) for which the Richardson step-angle bound below holds with its 3 % slack.
 constexpr double kMaxBoundedStepAngle = 0.01;
+// Largest |omega| dt (rad) for which exact_free_flight rotates a clump in one exact step (fast_forward()).
+constexpr double kMaxExactFlightStepAngle = 1e-6;
 
 // Smallest t >= 0 with speed t + accel t^2 / 2 = distance (distance > 0); the worst-case travel of a body.
 double time_to_travel(double distance, double speed, double accel) {
@@ -496,6 +498,14 @@ struct FlightBound {
   double arm = 0;
 };
 
+// NO_SQUISH's turn per unit time is at most |L| (1/I_1 + 1/I_2 + 1/I_3) (see above); zero moments are skipped axes.
+double rotor_spin_bound(double angular_momentum, const Vec3& inertia) {
+  double inverse_moments = 0;
+  for (int k = 0; k < 3; ++k)
+    if (inertia[k] > 0.0) inverse_moments += 1.0 / inertia[k];
+  return angular_momentum * inverse_moments;
+}
+
 FlightBound flight_bound(const body::BodyStore& bodies, std::size_t b, const body::Shape& s, const WorldConfig& config) {
   if (bodies.fixed[b]) return {};
   FlightBound f;
@@ -505,11 +515,8 @@ FlightBound flight_bound(const body::BodyStore& bodies, std::size_t b, const bod
   if (f.arm == 0.0) return f;
   const Vec3& inertia = bodies.principal_inertia[b];
   if (s.radius.size() > 1 && config.clump_integrator == contact::ClumpIntegrator::no_squish) {
-    double inverse_moments = 0;
-    for (int k = 0; k < 3; ++k)
-      if (inertia[k] > 0.0) inverse_moments += 1.0 / inertia[k];
-    const double l = no_squish_body_momentum(to_quat4(bodies.orientation[b]), bodies.rotor_momentum[b]).norm();
-    f.spin = l * inverse_moments;
+    f.spin = rotor_spin_bound(no_squish_body_momentum(to_quat4(bodies.orientation[b]), bodies.rotor_momentum[b]).norm(),
+                              inertia);
   } else {
     f.spin = 3.1 * bodies.angular_momentum(b).norm() / inertia.minCoeff();
     if (f.spin * config.time_step > kMaxBoundedStepAngle) f.spin = std::numeric_limits<double>::infinity();
@@ -654,6 +661,41 @@ void World::fast_forward(std::uint64_t steps) {
   // step leaves unchanged or overwrites (the zero kicks, the angular velocity of every step but the last), and
   // step side by side so the CPU overlaps their rotor sequences.
   const double dt = config_.time_step;
+  // exact_free_flight: one step for the whole flight, where it equals the per-step replay to round-off. Translation
+  // always: velocity Verlet under a constant force is the parabola. Rotation: exactly for a single sphere (a
+  // constant omega about a fixed axis); for a clump by torque_free_rotation (to round-off) while NO_SQUISH's and
+  // Richardson's own error per step, O((|omega| dt)^3), is below round-off: |omega| dt <= 1e-6 puts it near 1e-18.
+  const auto exact_flight = [&](std::size_t b) {
+    const body::Shape& shape = shapes_[bodies_.shape[b]];
+    const Vec3& inertia = bodies_.principal_inertia[b];
+    const bool single = shape.radius.size() == 1;
+    Quat4 q = to_quat4(bodies_.orientation[b]);
+    Quat4 p = bodies_.rotor_momentum[b];
+    if (!single) {
+      if (config_.clump_integrator == contact::ClumpIntegrator::richardson)
+        p = no_squish_momentum(q, bodies_.orientation[b].conjugate() * bodies_.angular_momentum(b));
+      const double spin = rotor_spin_bound(no_squish_body_momentum(q, p).norm(), inertia);
+      if (!(spin * dt <= kMaxExactFlightStepAngle)) return false;
+      torque_free_rotation(q, p, inertia, static_cast<double>(steps) * dt, spin);
+    }
+    const double t = static_cast<double>(steps) * dt;
+    const Vec3 accel = bodies_.force[b] / bodies_.mass[b];
+    bodies_.position[b] += t * bodies_.velocity[b] + (0.5 * t * t) * accel;
+    bodies_.velocity[b] += t * accel;
+    if (single) {
+      bodies_.orientation[b] = rotate_by(bodies_.orientation[b], bodies_.angular_velocity[b], t);
+      return true;
+    }
+    bodies_.orientation[b] = to_quat(q);
+    const Vec3 lb = no_squish_body_momentum(q, p);
+    if (config_.clump_integrator == contact::ClumpIntegrator::no_squish) {
+      bodies_.rotor_momentum[b] = p;
+      bodies_.angular_velocity[b] = bodies_.orientation[b] * lb.cwiseQuotient(inertia.cwiseMax(1e-300));
+    } else {
+      bodies_.angular_velocity[b] = angular_velocity_from_momentum(bodies_.orientation[b], bodies_.orientation[b] * lb, inertia);
+    }
+    return true;
+  };
   struct Rotor {
     std::size_t body;
     Quat4 q;
@@ -663,6 +705,7 @@ void World::fast_forward(std::uint64_t steps) {
   rotors.clear();
   for (std::size_t b = 0; b < bodies_.size(); ++b) {
     if (bodies_.fixed[b]) continue;
+    if (config_.exact_free_flight && exact_flight(b)) continue;
     const bool rotor = shapes_[bodies_.shape[b]].radius.size() > 1 &&
                        config_.clump_integrator == contact::ClumpIntegrator::no_squish && bodies_.torque[b].isZero(0.0);
     if (rotor) {

@@ -236,7 +236,7 @@ void Recorder::write_checkpoint(const integrate::World& world, const std::filesy
   write_file_atomic(path, j.dump());
 }
 
-void Recorder::finish(const integrate::World& world, double wall_seconds) {
+void Recorder::finish(const integrate::World& world, double wall_seconds, double cpu_seconds) {
   if (bodies_) bodies_->close_and_rename();
   if (contacts_) contacts_->close_and_rename();
   if (scene_.output.vtk && !vtk_frames_.empty()) io::write_pvd(dir_ / "frames.pvd", vtk_frames_);
@@ -252,6 +252,7 @@ void Recorder::finish(const integrate::World& world, double wall_seconds) {
       {"contact_rows", contact_rows_},
       {"state_hash", fmt::format("{:016x}", world.state_hash())},
       {"wall_s", wall_seconds},
+      {"cpu_s", cpu_seconds},
   };
   write_file_atomic(dir_ / "summary.json", summary.dump(2) + "\n");
 }

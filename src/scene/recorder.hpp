@@ -47,8 +47,9 @@ class Recorder {
   void record(const integrate::World& world);
   /// Earliest time at which after_step() would write anything: a fast-forward may run up to it, not past it.
   double next_event_time() const;
-  /// Renames the time series into place and writes summary.json and the final checkpoint.
-  void finish(const integrate::World& world, double wall_seconds);
+  /// Renames the time series into place and writes summary.json and the final checkpoint; wall_seconds and
+  /// cpu_seconds time the stepping loop (summary.json wall_s, cpu_s).
+  void finish(const integrate::World& world, double wall_seconds, double cpu_seconds);
   std::size_t samples() const { return samples_; }
 
  private:

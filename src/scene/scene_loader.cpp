@@ -407,6 +407,7 @@ Scene build_scene(toml::table& doc, const Context& ctx) {
   if (threads < 1 || threads > 4096) sim.fail_at(*sim.node("threads"), "threads", "must be from 1 to 4096");
   config.threads = static_cast<int>(threads);
   config.fast_forward = sim.boolean("fast_forward", true);
+  config.exact_free_flight = sim.boolean("exact_free_flight", false);
   config.cell_size = sim.number("cell_size", 0.0);
   if (config.cell_size < 0) sim.fail_at(*sim.node("cell_size"), "cell_size", "must not be negative");
   scene.duration = sim.number("duration");
@@ -547,7 +548,8 @@ Scene build_scene(toml::table& doc, const Context& ctx) {
                     {"bodies", pending.size()},
                     {"walls", scene.world->walls().size()},
                     {"threads", config.threads},
-                    {"fast_forward", config.fast_forward}};
+                    {"fast_forward", config.fast_forward},
+                    {"exact_free_flight", config.exact_free_flight}};
   return scene;
 }
 
