@@ -217,7 +217,7 @@ void Recorder::write_checkpoint(const integrate::World& world, const std::filesy
   write_file_atomic(path, j.dump());
 }
 
-nlohmann::json Recorder::finish(const integrate::World& world, double wall_seconds) {
+nlohmann::json Recorder::finish(const integrate::World& world, double wall_seconds, double cpu_seconds) {
   if (bodies_) bodies_->close_and_rename();
   if (contacts_) contacts_->close_and_rename();
   if (vtk_) vtk_->finish();
@@ -233,6 +233,7 @@ nlohmann::json Recorder::finish(const integrate::World& world, double wall_secon
       {"contact_rows", contact_rows_},
       {"state_hash", fmt::format("{:016x}", world.state_hash())},
       {"wall_s", wall_seconds},
+      {"cpu_s", cpu_seconds},
       {"time_series", nlohmann::json::array()},
   };
   // Which series this run wrote: a folder may hold another run's, from a scene that recorded more.
