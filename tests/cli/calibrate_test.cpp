@@ -21,10 +21,6 @@ namespace fs = std::filesystem;
 
 const char* kOutputs[] = {"calibration.csv", "trace.csv", "input_vs_calculated.csv", "summary.json", "report.md"};
 
-fs::path write(const fs::path& p, const std::string& text) {
-  std::ofstream(p, std::ios::binary) << text;
-  return p;
-}
 
 // Two conditions from the paper's Table 1.
 fs::path small_conditions(const fs::path& dir) {

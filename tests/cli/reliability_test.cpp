@@ -25,10 +25,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path write(const fs::path& p, const std::string& text) {
-  std::ofstream(p, std::ios::binary) << text;
-  return p;
-}
 
 std::string campaign(const fs::path& conditions, const std::string& model, const fs::path& out, int jobs,
                      const std::string& extra = "") {

@@ -43,10 +43,6 @@ Table read_table(const fs::path& p) {
   return t;
 }
 
-fs::path write(const fs::path& p, const std::string& text) {
-  std::ofstream(p, std::ios::binary) << text;
-  return p;
-}
 
 const fs::path kExample = source_dir() / "examples/sweep/angle_cor.toml";
 

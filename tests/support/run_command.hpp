@@ -36,6 +36,12 @@ inline std::filesystem::path scratch_dir(const std::string& name) {
   return dir;
 }
 
+/// Writes text to p (bytes as given) and returns p, so a test can name the file it just made.
+inline std::filesystem::path write(const std::filesystem::path& p, const std::string& text) {
+  std::ofstream(p, std::ios::binary) << text;
+  return p;
+}
+
 inline std::string slurp(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);
   std::ostringstream ss;
