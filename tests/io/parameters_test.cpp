@@ -82,7 +82,7 @@ TEST(Parameters, UnknownKeysAndEveryOtherProblemAreReportedTogether) {
   // A misspelt key leads (it is why the right one is missing).
   EXPECT_EQ(e.rfind("p.toml:6: materials.maize.densty: unknown key", 0), 0u) << e;
   EXPECT_NE(e.find("p.toml:5: materials.maize.density: required value is missing"), std::string::npos) << e;
-  EXPECT_NE(e.find("p.toml:6: materials.maize.densty: unknown key (valid here: density, poisson_ratio, shear_modulus)"),
+  EXPECT_NE(e.find("p.toml:6: materials.maize.densty: unknown key (did you mean 'density'? valid here: density, poisson_ratio, shear_modulus)"),
             std::string::npos) << e;
   EXPECT_NE(e.find("interactions.maize_galvanized_steel.restitution: must be in (0, 1], got 1.613"), std::string::npos) << e;
   EXPECT_NE(e.find("plates: unknown key"), std::string::npos) << e;

@@ -18,8 +18,8 @@ import cordem
 
 CORDEM = os.environ["CORDEM_BIN"]
 SOURCE = pathlib.Path(os.environ["CORDEM_SOURCE_DIR"])
-# The one measured value in the commands' JSON: seconds of wall clock.
-TIMINGS = {"wall_s"}
+# The measured values in the commands' JSON: seconds of wall clock and of CPU.
+TIMINGS = {"wall_s", "cpu_s"}
 
 
 def run_cli(*args):
