@@ -133,19 +133,27 @@ CollideRun collide(const CollideOptions& o) {
   for (const auto& [v, name] : {std::pair{o.b_mm, "--b"}, {o.c_mm, "--c"}, {o.d_mm, "--d"}})
     if (!(v > 0)) throw InputError(name, 0, "", "must be a positive length (mm)");
   const auto start = std::chrono::steady_clock::now();
+  calibrate::Progress progress(o.quiet || o.json ? calibrate::ProgressMode::none : calibrate::ProgressMode::automatic,
+                               stderr, "collide", "simulations");
+  progress.plan(o.repeats, false);
   if (o.a_mm > 0 && o.beta_deg > 0) {
     config.rig.a = o.a_mm * 1e-3;
     config.rig.beta_deg = o.beta_deg;
     config.rig_solved = true;
   } else if (config.mode == scene::CollisionMode::rig) {
-    config.rig = scene::solve_rig(config);
+    // The rig search slides the grains a few times (at most 12); it converges in about four.
+    constexpr long kTypicalRigSlides = 4;
+    progress.plan(kTypicalRigSlides, true);
+    long slides = 0;
+    config.rig = scene::solve_rig(config, [&] {
+      ++slides;
+      progress.finished(false);
+    });
+    progress.plan(slides - kTypicalRigSlides, false);
     config.rig_solved = true;
   }
   config.perturb = o.repeats > 1;
 
-  calibrate::Progress progress(o.quiet || o.json ? calibrate::ProgressMode::none : calibrate::ProgressMode::automatic,
-                               stderr, "collide", "runs");
-  progress.plan(o.repeats, false);
   // Each repeat has its own seed and its own slot, so the results do not depend on --jobs.
   std::vector<scene::CollisionTestResult> runs(static_cast<std::size_t>(o.repeats));
   std::vector<std::exception_ptr> errors(runs.size());

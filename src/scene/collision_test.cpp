@@ -767,7 +767,7 @@ ImpactMeasurement mirrored_impact(const CollisionTestConfig& config) {
 
 }  // namespace
 
-RigGeometry solve_rig(const CollisionTestConfig& config) {
+RigGeometry solve_rig(const CollisionTestConfig& config, const std::function<void()>& on_slide) {
   const double th = config.impact_angle_deg * kDeg, v = config.impact_velocity;
   const double mu = config.materials.grain_plate.static_friction;
   RigGeometry rig = config.rig;
@@ -808,6 +808,7 @@ RigGeometry solve_rig(const CollisionTestConfig& config) {
   for (int iter = 0; iter < 12; ++iter) {
     trial.rig = rig;
     const ImpactMeasurement impact = mirrored_impact(trial);
+    if (on_slide) on_slide();
     const double dv = impact.velocity / v - 1.0, dth = impact.angle_deg - config.impact_angle_deg;
     if (std::abs(dv) < 0.004 && std::abs(dth) < 0.2) return rig;
     rig.beta_deg -= dth;

@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <limits>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -193,7 +194,8 @@ struct Approach {
 /// Finds a and beta so the unperturbed rig gives the requested impact velocity and angle (b, c, d fixed):
 /// a ballistic first guess, then DEM runs of the approach corrected by secant steps. InputError when
 /// the target cannot be reached with this b (says why).
-RigGeometry solve_rig(const CollisionTestConfig& config);
+/// on_slide, if given, is called after each DEM slide of the search (for progress displays).
+RigGeometry solve_rig(const CollisionTestConfig& config, const std::function<void()>& on_slide = {});
 
 /// Runs the approach (rig slide + flight, or the direct start) up to just before the first grain-grain contact.
 Approach run_approach(const CollisionTestConfig& config);
