@@ -5,29 +5,37 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
-#include <regex>
 #include <string>
 #include <vector>
 
 namespace cordem::calibrate {
 namespace {
 
+// What a Progress wrote to its stream; the buffer belongs to us once the stream is closed.
 struct Captured {
   char* buffer = nullptr;
   std::size_t size = 0;
   std::FILE* file = ::open_memstream(&buffer, &size);
-  ~Captured() { std::free(buffer); }
-  std::string text() {
-    std::fflush(file);
+  Captured() = default;
+  Captured(const Captured&) = delete;
+  Captured& operator=(const Captured&) = delete;
+  ~Captured() {
+    if (file) std::fclose(file);
+    std::free(buffer);
+  }
+  std::string close() {
+    std::fclose(file);
+    file = nullptr;
     return std::string(buffer, size);
   }
 };
 
+// The percentages of the "sweep: NN % ..." lines, in order.
 std::vector<int> percents(const std::string& text) {
   std::vector<int> out;
-  const std::regex line(R"(sweep: +(\d+) %)");
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), line); it != std::sregex_iterator(); ++it)
-    out.push_back(std::stoi((*it)[1]));
+  const std::string label = "sweep: ";
+  for (auto at = text.find(label); at != std::string::npos; at = text.find(label, at + 1))
+    out.push_back(std::stoi(text.substr(at + label.size())));
   return out;
 }
 
@@ -41,13 +49,13 @@ TEST(Progress, APlanCorrectedUpwardsNeverMovesTheDisplayBack) {
     for (int i = 0; i < 10; ++i) p.finished(false);
     p.done();
   }
-  std::fclose(c.file);
-  const auto shown = percents(c.text());
-  ASSERT_GE(shown.size(), 3u) << c.text();
-  for (std::size_t i = 1; i < shown.size(); ++i) EXPECT_GE(shown[i], shown[i - 1]) << c.text();
+  const std::string text = c.close();
+  const auto shown = percents(text);
+  ASSERT_GE(shown.size(), 3u) << text;
+  for (std::size_t i = 1; i < shown.size(); ++i) EXPECT_GE(shown[i], shown[i - 1]) << text;
   EXPECT_EQ(shown.back(), 100);
-  for (std::size_t i = 0; i + 1 < shown.size(); ++i) EXPECT_LT(shown[i], 100) << "100 % before the end: " << c.text();
-  EXPECT_NE(c.text().find("(16 simulations)"), std::string::npos) << c.text();
+  for (std::size_t i = 0; i + 1 < shown.size(); ++i) EXPECT_LT(shown[i], 100) << "100 % before the end: " << text;
+  EXPECT_NE(text.find("(16 simulations)"), std::string::npos) << text;
 }
 
 TEST(Progress, AQuickRunPrintsNothing) {
@@ -58,8 +66,7 @@ TEST(Progress, AQuickRunPrintsNothing) {
     for (int i = 0; i < 5; ++i) p.finished(false);
     p.done();
   }
-  std::fclose(c.file);
-  EXPECT_EQ(c.text(), "");
+  EXPECT_EQ(c.close(), "");
 }
 
 TEST(Progress, NoneModePrintsNothingEvenWhenForced) {
@@ -70,8 +77,7 @@ TEST(Progress, NoneModePrintsNothingEvenWhenForced) {
     p.reached(50);
     p.done();
   }
-  std::fclose(c.file);
-  EXPECT_EQ(c.text(), "");
+  EXPECT_EQ(c.close(), "");
 }
 
 TEST(Progress, PositionProgressCountsTheStepsReached) {
@@ -83,8 +89,7 @@ TEST(Progress, PositionProgressCountsTheStepsReached) {
     p.reached(400);  // a position never goes back
     p.done();
   }
-  std::fclose(c.file);
-  const std::string text = c.text();
+  const std::string text = c.close();
   EXPECT_NE(text.find("simulate:  50 % (500 steps)"), std::string::npos) << text;
   EXPECT_NE(text.find("simulate: 100 % (500 steps)"), std::string::npos) << text;
 }
