@@ -145,12 +145,15 @@ TriangleGrid::TriangleGrid(const geometry::TriangleMesh& mesh, double cell_size)
   if (mesh.triangles.empty()) return;
   Vec3 lo = mesh.vertices.front(), hi = lo;
   for (const Vec3& v : mesh.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
-  // Keep the grid at a sane size for huge meshes with small spheres.
+  // Keep the grid at a sane size: at most 16 cells per triangle (a floor of two triangles under small spheres
+  // needs a handful of cells, not the 4e6 a huge mesh may use), and 4e6 in all. A coarser grid only returns more
+  // candidates to the exact narrow phase, never fewer, so the contacts found do not depend on the cap.
+  const double max_cells = std::clamp(16.0 * static_cast<double>(mesh.triangles.size()), 64.0, 4e6);
   const Vec3 ext = hi - lo;
   // Counted as cells per axis (at least one each): a flat mesh has a zero extent, and a product of extents
   // would then never coarsen the others (a fuzzed floor 1e16 cells wide).
   const auto cells = [&] { return ((ext / cell_).array().floor() + 1.0).prod(); };
-  while (cells() > 4e6) cell_ *= 2.0;
+  while (cells() > max_cells) cell_ *= 2.0;
   origin_ = lo;
   for (int k = 0; k < 3; ++k) dims_[k] = std::max(1, static_cast<int>(std::floor(ext[k] / cell_)) + 1);
   const std::size_t ncell = static_cast<std::size_t>(dims_.x()) * dims_.y() * dims_.z();

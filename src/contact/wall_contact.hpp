@@ -26,6 +26,8 @@ class TriangleGrid {
   TriangleGrid(const geometry::TriangleMesh& mesh, double cell_size);
   /// Triangles whose bounding box, grown by radius, may contain the point; sorted, unique.
   void query(const Vec3& center, double radius, std::vector<std::uint32_t>& out) const;
+  /// Cells of the grid: at most 16 per triangle (and at least 64 allowed), 4e6 in all.
+  std::size_t cell_count() const { return cell_start_.empty() ? 0 : cell_start_.size() - 1; }
 
  private:
   double cell_ = 1;

@@ -5,7 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <vector>
 
 namespace cordem::contact {
 namespace {
@@ -92,6 +94,46 @@ TEST(MeshContact, GridOfAHugeFlatMeshStaysSmallAndFarQueriesFindNothing) {
   std::vector<std::uint32_t> all;
   grid.query(Vec3(0.5 * side, 0.5 * side, 0), 1e14, all);  // a query box far larger than the grid
   EXPECT_EQ(all.size(), 2u);
+}
+
+TEST(MeshContact, GridSizeFollowsTheTriangleCountAndFindsWhatBruteForceFinds) {
+  // A two-triangle floor under spheres a thousandth of its size: before the cap by triangle count the grid took
+  // the 4e6 cells a huge mesh may use, and allocated and cleared them for every scene.
+  const std::vector<std::array<Vec3, 3>> floor = {{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1, 1, 0)},
+                                                  {Vec3(0, 0, 0), Vec3(1, 1, 0), Vec3(0, 1, 0)}};
+  const geometry::TriangleMesh two = geometry::weld_triangle_soup(floor, 0.0);
+  EXPECT_LE(TriangleGrid(two, 1e-3).cell_count(), 64u);
+
+  // A bumpy 20 x 20 surface (800 triangles) with a cell far below its size: at most 16 cells per triangle, and
+  // the grid's candidates give exactly the brute-force contacts.
+  std::vector<std::array<Vec3, 3>> soup;
+  const auto height = [](int i, int j) { return 0.05 * std::sin(0.9 * i) * std::cos(1.3 * j); };
+  const auto p = [&](int i, int j) { return Vec3(0.1 * i, 0.1 * j, height(i, j)); };
+  for (int i = 0; i < 20; ++i)
+    for (int j = 0; j < 20; ++j) {
+      soup.push_back({p(i, j), p(i + 1, j), p(i + 1, j + 1)});
+      soup.push_back({p(i, j), p(i + 1, j + 1), p(i, j + 1)});
+    }
+  body::Wall w;
+  w.geometry = body::MeshWall{std::make_shared<geometry::TriangleMesh>(geometry::weld_triangle_soup(soup, 0.0)), "bumps"};
+  const auto& mesh = *std::get<body::MeshWall>(w.geometry).mesh;
+  const TriangleGrid grid(mesh, 1e-4);
+  EXPECT_LE(grid.cell_count(), 16u * mesh.triangles.size());
+  int touching = 0;
+  for (double x = -0.05; x <= 2.05; x += 0.037)
+    for (double y = -0.05; y <= 2.05; y += 0.041) {
+      const Vec3 c(x, y, 0.02);
+      std::vector<WallHit> a, b;
+      sphere_wall_contacts(c, 0.04, w, nullptr, a);
+      sphere_wall_contacts(c, 0.04, w, &grid, b);
+      ASSERT_EQ(a.size(), b.size()) << c.transpose();
+      for (std::size_t k = 0; k < a.size(); ++k) {
+        EXPECT_EQ(a[k].element, b[k].element);
+        EXPECT_EQ(a[k].overlap, b[k].overlap);
+      }
+      touching += a.empty() ? 0 : 1;
+    }
+  EXPECT_GT(touching, 100);  // the scan does test contacts, not only empty space
 }
 
 TEST(BoxContact, CornerEdgeAndFaceDistances) {
