@@ -22,7 +22,6 @@ cordem_module(calibrate
     measured_fit.cpp
     mpi_farm.cpp
     outputs.cpp
-    progress.cpp
     quadratic_fit.cpp
     root_finder.cpp
     scheduler.cpp

@@ -8,7 +8,7 @@
 #include "calibrate/golden_section.hpp"
 #include "calibrate/inputs.hpp"
 #include "calibrate/measured_fit.hpp"
-#include "calibrate/progress.hpp"
+#include "core/progress.hpp"
 #include "calibrate/quadratic_fit.hpp"
 #include "calibrate/root_finder.hpp"
 #include "calibrate/scheduler.hpp"

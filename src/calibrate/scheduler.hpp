@@ -5,7 +5,7 @@
 #pragma once
 
 #include "calibrate/journal.hpp"
-#include "calibrate/progress.hpp"
+#include "core/progress.hpp"
 
 #include <condition_variable>
 #include <cstdint>

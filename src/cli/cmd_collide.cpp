@@ -4,7 +4,7 @@
 #include "analysis/collision_json.hpp"
 #include "calibrate/campaign.hpp"
 #include "calibrate/inputs.hpp"
-#include "calibrate/progress.hpp"
+#include "core/progress.hpp"
 #include "cli/command_registry.hpp"
 #include "cli/commands.hpp"
 #include "contact/options.hpp"
@@ -133,7 +133,7 @@ CollideRun collide(const CollideOptions& o) {
   for (const auto& [v, name] : {std::pair{o.b_mm, "--b"}, {o.c_mm, "--c"}, {o.d_mm, "--d"}})
     if (!(v > 0)) throw InputError(name, 0, "", "must be a positive length (mm)");
   const auto start = std::chrono::steady_clock::now();
-  calibrate::Progress progress(o.quiet || o.json ? calibrate::ProgressMode::none : calibrate::ProgressMode::automatic,
+  Progress progress(o.quiet || o.json ? ProgressMode::none : ProgressMode::automatic,
                                stderr, "collide", "simulations");
   progress.plan(o.repeats, false);
   if (o.a_mm > 0 && o.beta_deg > 0) {

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: cordem developers
 // `cordem simulate SCENE.toml --out DIR [--set key=value ...]`: runs a scene and writes its outputs.
-#include "calibrate/progress.hpp"
+#include "core/progress.hpp"
 #include "cli/command_registry.hpp"
 #include "cli/commands.hpp"
 #include "core/error.hpp"
@@ -44,7 +44,7 @@ nlohmann::json simulate(const SimulateOptions& o) {
   integrate::World& world = *s.world;
   if (!s.initial_checkpoint) recorder.after_step(world);
   const double dt = world.config().time_step;
-  calibrate::Progress progress(o.quiet ? calibrate::ProgressMode::none : calibrate::ProgressMode::automatic, stderr,
+  Progress progress(o.quiet ? ProgressMode::none : ProgressMode::automatic, stderr,
                                "simulate", "steps");
   const auto first_step = static_cast<long>(world.steps());
   progress.plan(static_cast<long>(std::llround((s.duration - world.time()) / dt)), false);

@@ -7,7 +7,7 @@
 #include "calibrate/inputs.hpp"
 #include "calibrate/journal.hpp"
 #include "calibrate/mpi_farm.hpp"
-#include "calibrate/progress.hpp"
+#include "core/progress.hpp"
 #include "calibrate/scheduler.hpp"
 #include "calibrate/sha256.hpp"
 #include "cli/command_registry.hpp"

@@ -6,7 +6,6 @@ cordem_test_binary(cordem_calibrate_tests
     inputs_test.cpp
     journal_test.cpp
     measured_fit_test.cpp
-    progress_test.cpp
     quadratic_fit_test.cpp
     root_finder_test.cpp
     sha256_test.cpp

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: cordem developers
 // Progress display; the ETA counts only recomputed work (journal hits cost nothing).
-#include "calibrate/progress.hpp"
+#include "core/progress.hpp"
 
 #include <fmt/format.h>
 #include <unistd.h>
@@ -9,7 +9,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace cordem::calibrate {
+namespace cordem {
 
 std::string format_duration(double seconds) {
   if (!std::isfinite(seconds) || seconds < 0) return "?";
@@ -94,4 +94,4 @@ void Progress::draw(bool force) {
   std::fflush(out_);
 }
 
-}  // namespace cordem::calibrate
+}  // namespace cordem

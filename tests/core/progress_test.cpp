@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: cordem developers
-#include "calibrate/progress.hpp"
+#include "core/progress.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace cordem::calibrate {
+namespace cordem {
 namespace {
 
 // What a Progress wrote to its stream; the buffer belongs to us once the stream is closed.
@@ -95,4 +95,4 @@ TEST(Progress, PositionProgressCountsTheStepsReached) {
 }
 
 }  // namespace
-}  // namespace cordem::calibrate
+}  // namespace cordem

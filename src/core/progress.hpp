@@ -9,7 +9,7 @@
 #include <mutex>
 #include <string>
 
-namespace cordem::calibrate {
+namespace cordem {
 
 enum class ProgressMode { automatic, bar, lines, none };
 
@@ -54,4 +54,4 @@ class Progress {
 /// "1 h 02 min", "3 min 10 s", "42 s".
 std::string format_duration(double seconds);
 
-}  // namespace cordem::calibrate
+}  // namespace cordem
