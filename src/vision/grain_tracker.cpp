@@ -281,43 +281,17 @@ Segmentation segment(Workspace& ws, const cv::Mat& fixed, const cv::Rect& roi, c
       region.setTo(0, theirs);
     }
     const cv::Mat weight = local_opacity(fit_base, opacity, covered, window, 2 * e + 12);
-    double m00 = 0.0;
-    double m10 = 0.0;
-    double m01 = 0.0;
-    for (int y = 0; y < window.height; ++y) {
-      const auto* r = region.ptr<unsigned char>(y);
-      const auto* o = weight.ptr<float>(y);
-      for (int x = 0; x < window.width; ++x) {
-        if (!r[x]) continue;
-        m00 += o[x];
-        m10 += o[x] * x;
-        m01 += o[x] * y;
-      }
-    }
-    if (!(m00 > 0.0)) continue;
-    const double cx = m10 / m00;
-    const double cy = m01 / m00;
-    double m20 = 0.0;
-    double m11 = 0.0;
-    double m02 = 0.0;
-    for (int y = 0; y < window.height; ++y) {
-      const auto* r = region.ptr<unsigned char>(y);
-      const auto* o = weight.ptr<float>(y);
-      for (int x = 0; x < window.width; ++x) {
-        if (!r[x]) continue;
-        const double dx = x - cx;
-        const double dy = y - cy;
-        m20 += o[x] * dx * dx;
-        m11 += o[x] * dx * dy;
-        m02 += o[x] * dy * dy;
-      }
-    }
-    b.m00 = m00;
-    b.cx = roi.x + window.x + cx;
-    b.cy = roi.y + window.y + cy;
-    b.mu20 = m20 / m00;
-    b.mu11 = m11 / m00;
-    b.mu02 = m02 / m00;
+    // The opacity-weighted moments of the grain's own region (OpenCV accumulates float images in double).
+    cv::Mat weighted = cv::Mat::zeros(weight.size(), CV_32F);
+    weight.copyTo(weighted, region);
+    const cv::Moments m = cv::moments(weighted, false);
+    if (!(m.m00 > 0.0)) continue;
+    b.m00 = m.m00;
+    b.cx = roi.x + window.x + m.m10 / m.m00;
+    b.cy = roi.y + window.y + m.m01 / m.m00;
+    b.mu20 = m.mu20 / m.m00;
+    b.mu11 = m.mu11 / m.m00;
+    b.mu02 = m.mu02 / m.m00;
     s.blobs.push_back(b);
   }
   return s;
