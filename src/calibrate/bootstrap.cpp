@@ -4,7 +4,7 @@
 #include "calibrate/bootstrap.hpp"
 
 #include "calibrate/quadratic_fit.hpp"
-#include "calibrate/random.hpp"
+#include "core/random.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -6,10 +6,10 @@
 #include "calibrate/journal.hpp"
 #include "calibrate/mpi_farm.hpp"
 #include "calibrate/outputs.hpp"
-#include "calibrate/random.hpp"
 #include "calibrate/scheduler.hpp"
 #include "calibrate/sha256.hpp"
 #include "core/atomic_file.hpp"
+#include "core/random.hpp"
 #include "core/version.hpp"
 #include "io/csv.hpp"
 

@@ -3,8 +3,8 @@
 // Synthetic forward models: closed-form F(e) with seeded noise, instantaneous unless asked to wait.
 #include "calibrate/synthetic_model.hpp"
 
-#include "calibrate/random.hpp"
 #include "core/error.hpp"
+#include "core/random.hpp"
 #include "core/types.hpp"
 
 #include <fmt/format.h>

@@ -2,7 +2,7 @@
 // SPDX-FileCopyrightText: cordem developers
 // Bootstrap over repeats: deterministic resampling and intervals that reflect the repeat noise.
 #include "calibrate/bootstrap.hpp"
-#include "calibrate/random.hpp"
+#include "core/random.hpp"
 
 #include <gtest/gtest.h>
 

@@ -2,7 +2,7 @@
 // SPDX-FileCopyrightText: cordem developers
 // The single-factor step: least squares with standard errors, and the roots of fit(e) = e.
 #include "calibrate/quadratic_fit.hpp"
-#include "calibrate/random.hpp"
+#include "core/random.hpp"
 
 #include <gtest/gtest.h>
 

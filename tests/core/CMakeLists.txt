@@ -1,4 +1,4 @@
 cordem_test_binary(cordem_core_tests
-  SOURCES atomic_file_test.cpp suggest_test.cpp
+  SOURCES atomic_file_test.cpp random_test.cpp suggest_test.cpp
   DEPS cordem_core
   LABELS unit)
