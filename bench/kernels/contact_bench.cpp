@@ -3,7 +3,7 @@
 // Kernel benchmarks: one Hertz-Mindlin evaluation, one World step of N spheres settling in a box, and the steps of
 // the collision test: a 42-sphere grain sliding down a plate, and two grains in flight.
 #include "contact/hertz_mindlin.hpp"
-#include "scene/collision_test.hpp"
+#include "scene/collision_config.hpp"
 #include "support/world_builder.hpp"
 
 #include <benchmark/benchmark.h>

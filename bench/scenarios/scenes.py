@@ -151,7 +151,7 @@ def make_states(work, template_csv, rig=None):
     return cases
 
 
-# The paper's rig as `cordem collide --mode rig` builds it (docs/collision-test.md, src/scene/collision_test.cpp):
+# The paper's rig as `cordem collide --mode rig` builds it (docs/collision-test.md, src/scene/rig_geometry.cpp):
 # trestle width b, plate lower end to shaft c, plate thickness d, plate width; the paper's time step.
 RIG_B, RIG_C, RIG_D, RIG_PLATE_WIDTH = 0.130, 0.072, 0.012, 0.06
 RIG_TIME_STEP = PAPER["simulation"]["time_step"]

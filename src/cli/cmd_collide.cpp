@@ -11,8 +11,11 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "io/template_csv.hpp"
+#include "scene/collision_config.hpp"
 #include "scene/collision_options.hpp"
-#include "scene/collision_test.hpp"
+#include "scene/collision_export.hpp"
+#include "scene/collision_run.hpp"
+#include "scene/rig_solver.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>

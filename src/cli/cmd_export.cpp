@@ -9,7 +9,7 @@
 #include "io/csv.hpp"
 #include "io/dem_inputs.hpp"
 #include "io/template_csv.hpp"
-#include "scene/collision_test.hpp"
+#include "scene/collision_config.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>

@@ -5,7 +5,7 @@
 // collide sweep), so the three spell and check them the same way.
 #pragma once
 
-#include "scene/collision_test.hpp"
+#include "scene/collision_config.hpp"
 
 #include <string>
 #include <utility>

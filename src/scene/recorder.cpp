@@ -26,6 +26,37 @@ double next_grid_time(double t, double interval) {
 
 }  // namespace
 
+std::string body_properties_csv(const std::vector<BodyPropertiesRow>& bodies) {
+  std::string out = "id,template,material,mass,i1,i2,i3,radius_bound\n";
+  for (const BodyPropertiesRow& b : bodies)
+    out += io::csv_line({std::to_string(b.id), b.template_name, b.material, format_double(b.mass),
+                         format_double(b.principal_moments.x()), format_double(b.principal_moments.y()),
+                         format_double(b.principal_moments.z()), format_double(b.radius_bound)});
+  return out;
+}
+
+std::string bodies_csv_line(const std::string& t, const BodyRow& r) {
+  const Vec3& x = r.position;
+  const Quat& q = r.orientation;
+  const Vec3& v = r.velocity;
+  const Vec3& w = r.angular_velocity;
+  return io::csv_line({t, std::to_string(r.id), format_double(x.x()), format_double(x.y()), format_double(x.z()),
+                       format_double(q.w()), format_double(q.x()), format_double(q.y()), format_double(q.z()),
+                       format_double(v.x()), format_double(v.y()), format_double(v.z()), format_double(w.x()),
+                       format_double(w.y()), format_double(w.z()), format_double(r.translational_energy),
+                       format_double(r.rotational_energy)});
+}
+
+std::string contacts_csv_line(const std::string& t, const ContactRow& r) {
+  return io::csv_line({t, std::to_string(r.body_a), std::to_string(r.body_b), std::to_string(r.sphere_a),
+                       std::to_string(r.sphere_b), format_double(r.point.x()), format_double(r.point.y()),
+                       format_double(r.point.z()), format_double(r.normal.x()), format_double(r.normal.y()),
+                       format_double(r.normal.z()), format_double(r.overlap), format_double(r.normal_elastic),
+                       format_double(r.normal_damping), format_double(r.tangential.x()), format_double(r.tangential.y()),
+                       format_double(r.tangential.z()), format_double(r.relative_velocity.x()),
+                       format_double(r.relative_velocity.y()), format_double(r.relative_velocity.z())});
+}
+
 SampleClock::SampleClock(const OutputConfig& config, const integrate::World& world) : config_(config) {
   const auto& b = world.bodies();
   for (std::size_t i = 0; i < b.size(); ++i) {
@@ -96,7 +127,7 @@ struct Recorder::OpenFile {
   std::filesystem::path final_path;
   std::filesystem::path temp_path;
   std::ofstream out;
-  OpenFile(const std::filesystem::path& path, const std::string& header)
+  OpenFile(const std::filesystem::path& path, std::string_view header)
       : final_path(path), temp_path(temporary_path_for(path)) {
     prepare_output_folder(path.has_parent_path() ? path.parent_path() : std::filesystem::path("."));
     out.open(temp_path, std::ios::binary | std::ios::trunc);
@@ -116,26 +147,22 @@ Recorder::Recorder(const Scene& scene, std::filesystem::path dir)
   std::filesystem::create_directories(dir_);
   const integrate::World& world = *scene.world;
   const auto& b = world.bodies();
-  std::string props = "id,template,material,mass,i1,i2,i3,radius_bound\n";
+  std::vector<BodyPropertiesRow> props;
   for (std::size_t i = 0; i < b.size(); ++i) {
     const auto& shape = world.shapes()[b.shape[i]];
-    props += io::csv_line({std::to_string(b.user_id[i]), shape.name, world.materials()[b.material[i]].name,
-                           format_double(b.mass[i]), format_double(b.principal_inertia[i].x()),
-                           format_double(b.principal_inertia[i].y()), format_double(b.principal_inertia[i].z()),
-                           format_double(shape.bounding_radius)});
+    props.push_back({b.user_id[i], shape.name, world.materials()[b.material[i]].name, b.mass[i],
+                     b.principal_inertia[i], shape.bounding_radius});
   }
-  write_file_atomic(dir_ / "body_properties.csv", props);
+  write_file_atomic(dir_ / "body_properties.csv", body_properties_csv(props));
   const ViewRegion region = view_region(world);
   std::vector<const geometry::ClumpTemplate*> shapes;
   for (const auto& shape : world.shapes()) shapes.push_back(&shape);
   write_scene_geometry(dir_, shapes, world.walls(), region);
   if (scene.output.vtk) vtk_ = std::make_unique<VtkSeries>(dir_, world.walls(), region);
   if (scene.output.bodies)
-    bodies_ = std::make_unique<OpenFile>(dir_ / "bodies.csv", "t,id,x,y,z,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,ke_trans,ke_rot");
+    bodies_ = std::make_unique<OpenFile>(dir_ / "bodies.csv", kBodiesHeader);
   if (scene.output.contacts)
-    contacts_ = std::make_unique<OpenFile>(
-        dir_ / "contacts.csv",
-        "t,body_a,body_b,sphere_a,sphere_b,cx,cy,cz,nx,ny,nz,overlap,fn_elastic,fn_damping,ftx,fty,ftz,vrx,vry,vrz");
+    contacts_ = std::make_unique<OpenFile>(dir_ / "contacts.csv", kContactsHeader);
   next_vtk_ = world.time();
   if (!scene.initial_sampling.is_null()) clock_.restore(scene.initial_sampling);
   while (next_checkpoint_ < scene.output.checkpoint_times.size() &&
@@ -155,17 +182,9 @@ void Recorder::record(const integrate::World& world) {
   const auto& b = world.bodies();
   if (bodies_) {
     std::string rows;
-    for (std::size_t i = 0; i < b.size(); ++i) {
-      const Vec3& x = b.position[i];
-      const Quat& q = b.orientation[i];
-      const Vec3& v = b.velocity[i];
-      const Vec3& w = b.angular_velocity[i];
-      rows += io::csv_line({t, std::to_string(b.user_id[i]), format_double(x.x()), format_double(x.y()),
-                            format_double(x.z()), format_double(q.w()), format_double(q.x()), format_double(q.y()),
-                            format_double(q.z()), format_double(v.x()), format_double(v.y()), format_double(v.z()),
-                            format_double(w.x()), format_double(w.y()), format_double(w.z()),
-                            format_double(b.translational_energy(i)), format_double(b.rotational_energy(i))});
-    }
+    for (std::size_t i = 0; i < b.size(); ++i)
+      rows += bodies_csv_line(t, {b.user_id[i], b.position[i], b.orientation[i], b.velocity[i], b.angular_velocity[i],
+                                  b.translational_energy(i), b.rotational_energy(i)});
     bodies_->out << rows;
   }
   if (contacts_) {
@@ -175,14 +194,9 @@ void Recorder::record(const integrate::World& world) {
       const std::int64_t body_b = c.is_wall() ? -1 - static_cast<std::int64_t>(c.wall)
                                               : b.user_id[world.sphere_body(c.sphere_b)];
       const std::uint32_t sphere_b = c.is_wall() ? c.sphere_b : world.sphere_local(c.sphere_b);
-      rows += io::csv_line(
-          {t, std::to_string(b.user_id[ba]), std::to_string(body_b), std::to_string(world.sphere_local(c.sphere_a)),
-           std::to_string(sphere_b), format_double(c.point.x()), format_double(c.point.y()), format_double(c.point.z()),
-           format_double(c.normal.x()), format_double(c.normal.y()), format_double(c.normal.z()),
-           format_double(c.overlap), format_double(c.normal_elastic), format_double(c.normal_damping),
-           format_double(c.tangential.x()), format_double(c.tangential.y()), format_double(c.tangential.z()),
-           format_double(c.relative_velocity.x()), format_double(c.relative_velocity.y()),
-           format_double(c.relative_velocity.z())});
+      rows += contacts_csv_line(t, {b.user_id[ba], body_b, world.sphere_local(c.sphere_a), sphere_b, c.point, c.normal,
+                                    c.overlap, c.normal_elastic, c.normal_damping, c.tangential,
+                                    c.relative_velocity});
       ++contact_rows_;
     }
     contacts_->out << rows;

@@ -7,13 +7,56 @@
 #include "scene/frames.hpp"
 #include "scene/scene.hpp"
 
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace cordem::scene {
+
+// The export's three tables (docs/formats.md), written here for every folder cordem writes: Recorder's runs and
+// the collision test's export (write_collision_export) give their rows to the same functions, so the two cannot
+// drift apart.
+
+/// One body's row of body_properties.csv.
+struct BodyPropertiesRow {
+  std::int64_t id = 0;
+  std::string template_name, material;
+  double mass = 0;
+  Vec3 principal_moments = Vec3::Zero();
+  double radius_bound = 0;  ///< bounding-sphere radius about the centre of mass
+};
+/// body_properties.csv, its header and one line per body.
+std::string body_properties_csv(const std::vector<BodyPropertiesRow>& bodies);
+
+/// One body at one instant: a row of bodies.csv.
+struct BodyRow {
+  std::int64_t id = 0;
+  Vec3 position = Vec3::Zero();
+  Quat orientation = Quat::Identity();
+  Vec3 velocity = Vec3::Zero(), angular_velocity = Vec3::Zero();
+  double translational_energy = 0, rotational_energy = 0;
+};
+inline constexpr std::string_view kBodiesHeader = "t,id,x,y,z,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz,ke_trans,ke_rot";
+/// One line of bodies.csv; time as io::format_double wrote it (once per sample, not per row).
+std::string bodies_csv_line(const std::string& time, const BodyRow& row);
+
+/// One element contact at one instant: a row of contacts.csv. body_b < 0 is a wall (-1 - wall index), and then
+/// sphere_b is the wall element.
+struct ContactRow {
+  std::int64_t body_a = 0, body_b = 0;
+  std::uint32_t sphere_a = 0, sphere_b = 0;
+  Vec3 point = Vec3::Zero(), normal = Vec3::UnitZ();
+  double overlap = 0, normal_elastic = 0, normal_damping = 0;
+  Vec3 tangential = Vec3::Zero(), relative_velocity = Vec3::Zero();
+};
+inline constexpr std::string_view kContactsHeader =
+    "t,body_a,body_b,sphere_a,sphere_b,cx,cy,cz,nx,ny,nz,overlap,fn_elastic,fn_damping,ftx,fty,ftz,vrx,vry,vrz";
+/// One line of contacts.csv; time as for bodies_csv_line.
+std::string contacts_csv_line(const std::string& time, const ContactRow& row);
 
 /// Decides when samples are due: on the grid k * interval, with the high-rate grid while the window is open.
 class SampleClock {

@@ -7,7 +7,9 @@
 #include "analysis/impulse_velocity.hpp"
 #include "body/material.hpp"
 #include "calibrate/inputs.hpp"
-#include "scene/collision_test.hpp"
+#include "scene/collision_config.hpp"
+#include "scene/collision_run.hpp"
+#include "scene/pair_damping.hpp"
 #include "support/world_builder.hpp"
 
 #include <gtest/gtest.h>

@@ -4,7 +4,7 @@
 // Poisson's and Newton's definitions coincide and equal the contact law's e; e_E converges with the time step.
 #include "analysis/collision_analysis.hpp"
 #include "body/material.hpp"
-#include "scene/collision_test.hpp"
+#include "scene/collision_run.hpp"
 #include "support/world_builder.hpp"
 
 #include <gtest/gtest.h>

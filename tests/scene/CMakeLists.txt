@@ -12,7 +12,7 @@ cordem_test_binary(cordem_camera_tests
 
 # The rig solves run several slides each: the slowest tests of the suite.
 cordem_test_binary(cordem_collision_tests
-  SOURCES collision_test_test.cpp
+  SOURCES collision_run_test.cpp
   DEPS cordem_scene cordem_calibrate
   LABELS slow physics)
 add_dependencies(cordem_collision_tests cordem)

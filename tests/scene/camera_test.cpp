@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: cordem developers
 // The camera's w_Y (Eq. 39-40) against rotations known in closed form and torque-free flight of a grain.
-#include "scene/collision_test.hpp"
+#include "scene/camera.hpp"
+#include "scene/collision_config.hpp"
 #include "support/world_builder.hpp"
 
 #include <gtest/gtest.h>

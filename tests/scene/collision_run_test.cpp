@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: cordem developers
 // The paper's collision test: the rig reaches the requested impact, mirrored grains stay mirror images,
-// a clump leaves a plate at the sliding speed, and `cordem collide` reports every documented key.
+// a clump leaves a plate at the sliding speed, `cordem collide` reports every documented key, and its export is
+// the format `cordem simulate` writes.
 #include "calibrate/inputs.hpp"
 #include "core/error.hpp"
+#include "io/csv.hpp"
 #include "scene/collision_config.hpp"
 #include "scene/collision_run.hpp"
 #include "scene/rig_solver.hpp"
@@ -14,8 +16,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
+#include <map>
+#include <string>
 
 namespace cordem {
 namespace {
@@ -209,6 +215,57 @@ TEST(CollideCommand, BadInputIsRefusedWithExitStatus2) {
     EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
     EXPECT_NE(r.err.find(expected), std::string::npos) << args << ": " << r.err;
   }
+}
+
+// The bounding-sphere radius of each template in a folder's shapes.csv: max |x| + r over its spheres, computed
+// here from the file, apart from the writers' own value.
+std::map<std::string, double> bounding_radii(const std::filesystem::path& shapes_csv) {
+  const auto t = io::CsvTable::read(shapes_csv);
+  std::map<std::string, double> radius;
+  for (std::size_t i = 0; i < t.rows(); ++i) {
+    const Vec3 x(t.number(i, t.column("x")), t.number(i, t.column("y")), t.number(i, t.column("z")));
+    double& r = radius[t.cell(i, t.column("template"))];
+    r = std::max(r, x.norm() + t.number(i, t.column("r")));
+  }
+  return radius;
+}
+
+std::string first_line(const std::filesystem::path& p) {
+  const std::string text = testing::slurp(p);
+  return text.substr(0, text.find('\n'));
+}
+
+TEST(CollisionExport, IsTheFormatOfASimulationFolderWithTheGrainsBoundingRadius) {
+  const auto dir = testing::scratch_dir("CollisionExport");
+  const auto collide = testing::run_cordem("collide --angle 60 --velocity 0.9 --cor 0.45 --out " + (dir / "collide").string());
+  ASSERT_EQ(collide.exit_code, 0) << collide.err;
+  const auto simulate = testing::run_cordem("simulate " + (testing::source_dir() / "examples" / "two_clumps.toml").string() +
+                                            " --out " + (dir / "simulate").string());
+  ASSERT_EQ(simulate.exit_code, 0) << simulate.err;
+  for (const char* f : {"body_properties.csv", "bodies.csv", "contacts.csv", "shapes.csv"})
+    EXPECT_EQ(first_line(dir / "collide" / f), first_line(dir / "simulate" / f)) << f;
+  // Both folders give every body its template's bounding radius. Round-trip printing keeps every bit of the sphere
+  // centres and radii, so the only difference allowed is the rounding of the norm: 4 ulp relative.
+  for (const char* run : {"collide", "simulate"}) {
+    const auto radius = bounding_radii(dir / run / "shapes.csv");
+    const auto props = io::CsvTable::read(dir / run / "body_properties.csv");
+    ASSERT_GT(props.rows(), 0u) << run;
+    for (std::size_t i = 0; i < props.rows(); ++i) {
+      const std::string& shape = props.cell(i, props.column("template"));
+      ASSERT_EQ(radius.count(shape), 1u) << run << ": " << shape;
+      EXPECT_GT(radius.at(shape), 0.0) << run;
+      EXPECT_NEAR(props.number(i, props.column("radius_bound")), radius.at(shape), 4 * 0x1p-52 * radius.at(shape))
+          << run << ": " << shape;
+    }
+  }
+  // `cordem analyze` of the export finds the COR the collision test found in memory: the export holds every bit
+  // of the sampled states and contacts, so the analyser sees the same record.
+  const auto analyze = testing::run_cordem("analyze " + (dir / "collide").string() + " --json");
+  ASSERT_EQ(analyze.exit_code, 0) << analyze.err;
+  const auto from_file = nlohmann::json::parse(analyze.out).at("collisions").at(0).at("cor");
+  const auto in_memory = nlohmann::json::parse(testing::slurp(dir / "collide" / "collide.json")).at("cor");
+  for (const char* cor : {"energetic", "energetic_direct_work", "kinematic", "kinetic"})
+    EXPECT_EQ(from_file.at(cor).get<double>(), in_memory.at(cor).get<double>()) << cor;
 }
 
 TEST(CollisionMaterials, AStepThatWouldNeverFinishIsAnInputError) {
