@@ -237,10 +237,11 @@ std::string first_line(const std::filesystem::path& p) {
 
 TEST(CollisionExport, IsTheFormatOfASimulationFolderWithTheGrainsBoundingRadius) {
   const auto dir = testing::scratch_dir("CollisionExport");
-  const auto collide = testing::run_cordem("collide --angle 60 --velocity 0.9 --cor 0.45 --out " + (dir / "collide").string());
+  const auto collide =
+      testing::run_cordem("collide --angle 60 --velocity 0.9 --cor 0.45 --out " + (dir / "collide").string());
   ASSERT_EQ(collide.exit_code, 0) << collide.err;
-  const auto simulate = testing::run_cordem("simulate " + (testing::source_dir() / "examples" / "two_clumps.toml").string() +
-                                            " --out " + (dir / "simulate").string());
+  const auto scene = testing::source_dir() / "examples" / "two_clumps.toml";
+  const auto simulate = testing::run_cordem("simulate " + scene.string() + " --out " + (dir / "simulate").string());
   ASSERT_EQ(simulate.exit_code, 0) << simulate.err;
   for (const char* f : {"body_properties.csv", "bodies.csv", "contacts.csv", "shapes.csv"})
     EXPECT_EQ(first_line(dir / "collide" / f), first_line(dir / "simulate" / f)) << f;
