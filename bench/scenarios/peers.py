@@ -29,6 +29,7 @@ ROOT = os.path.dirname(os.path.dirname(HERE))
 # Timed steps per case, chosen so that a full run (3 repeats of every code) stays near 10 minutes on a
 # 2-core machine; the collisions run long past separation, which is where a fast-forward pays.
 STEPS = {"spheres": 200000, "clumps": 100000, "bulk10k": 500, "bulk50k": 200, "touch10k": 100,
+         "touch20k": 200,  # the contact-bound bulk figure of docs/performance.md ("Bulk: Verlet list")
          "rig": 240000}  # rig, LIGGGHTS only (cordem's is `cordem collide`, 2.2e5 steps): its grains arrive ~10 ms later
 PHYSICS_STEPS = {"spheres": 500, "clumps": 2000}
 # Yade's bulk step costs about 10x LIGGGHTS'; it runs a quarter of the steps. The spheres fall 0.2 um in
@@ -213,8 +214,10 @@ def variants(runner, case):
             # Yade takes about a minute to build 50k bodies; its 2-thread figure is taken at 10k only.
             if t == 1 or case == "bulk10k":
                 out.append(("yade", f"threads{t}", t, lambda t=t: runner.run_yade(case, t)))
-    elif case == "touch10k":
+    elif case.startswith("touch"):
         out.append(("cordem", "threads1", 1, lambda: runner.run_cordem(case, 1, [])))
+        if runner.baseline:
+            out.append(("cordem", "baseline", 1, lambda: runner.run_cordem(case, 1, [], binary=runner.baseline)))
         out.append(("liggghts", "serial", 1, lambda: runner.run_liggghts(case, 1)))
         out.append(("yade", "threads1", 1, lambda: runner.run_yade(case, 1)))
     elif case == "rig":

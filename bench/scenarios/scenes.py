@@ -129,20 +129,20 @@ def make_states(work, template_csv, rig=None):
         cases[f"bulk{n // 1000}k"] = {"time_step": STEP_FRACTION * rayleigh_step(BULK_RADIUS), "particles": n,
                                       "box": [side * BULK_SPACING, side * BULK_SPACING, (layers + 1) * BULK_SPACING]}
     # Dense variant for the contact cost and memory per contact: a perfect lattice of pitch 2R(1 - 1e-4), every
-    # sphere pressing 0.4 um into its (up to six) neighbours and the walls.
-    n = 10000
-    side = math.ceil(n ** (1.0 / 3.0))
+    # sphere pressing 0.4 um into its (up to six) neighbours and the walls: about 3 contacts per sphere.
     pitch = 2.0 * BULK_RADIUS * (1.0 - 1e-4)
-    rows = []
-    for k in range(side):
-        for j in range(side):
-            for i in range(side):
-                if len(rows) < n:
-                    rows.append([str(len(rows) + 1), "", BULK_RADIUS, (i + 0.5) * pitch, (j + 0.5) * pitch,
-                                 (k + 0.5) * pitch, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0])
-    write_csv(os.path.join(work, "state_touch10k.csv"), STATE_HEADER, rows)
-    cases["touch10k"] = {"time_step": STEP_FRACTION * rayleigh_step(BULK_RADIUS), "particles": n,
-                         "box": [side * pitch, side * pitch, (math.ceil(n / side ** 2) + 1) * pitch]}
+    for n in (10000, 20000):
+        side = math.ceil(n ** (1.0 / 3.0))
+        rows = []
+        for k in range(side):
+            for j in range(side):
+                for i in range(side):
+                    if len(rows) < n:
+                        rows.append([str(len(rows) + 1), "", BULK_RADIUS, (i + 0.5) * pitch, (j + 0.5) * pitch,
+                                     (k + 0.5) * pitch, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0])
+        write_csv(os.path.join(work, f"state_touch{n // 1000}k.csv"), STATE_HEADER, rows)
+        cases[f"touch{n // 1000}k"] = {"time_step": STEP_FRACTION * rayleigh_step(BULK_RADIUS), "particles": n,
+                                       "box": [side * pitch, side * pitch, (math.ceil(n / side ** 2) + 1) * pitch]}
 
     if rig:
         make_rig(work, spheres, rig["a_mm"] * 1e-3, rig["beta_deg"])

@@ -51,6 +51,7 @@ std::size_t World::add_body(body::TemplateId shape, body::MaterialId material, c
                                     orientation, angular_velocity, user_id);
   body_first_sphere_.push_back(static_cast<std::uint32_t>(sphere_center_.size()));
   body_bound_.push_back(s.bounding_radius);
+  body_sphere_count_.push_back(static_cast<std::uint32_t>(s.radius.size()));
   for (std::size_t k = 0; k < s.radius.size(); ++k) {
     sphere_center_.push_back(position + bodies_.orientation[i] * s.local_center[k]);
     sphere_radius_.push_back(s.radius[k]);
@@ -75,6 +76,8 @@ void World::initialize() {
   // The broad phase works on bodies: a clump's bounding sphere must fit a cell as a single sphere does.
   const double max_bound = body_bound_.empty() ? 0.0 : *std::max_element(body_bound_.begin(), body_bound_.end());
   cell_size_ = std::max(config_.cell_size, 2.0 * max_bound);
+  skin_ = config_.neighbour_skin >= 0.0 ? config_.neighbour_skin : 0.1 * smallest_sphere_radius();
+  neighbours_built_ = false;
   for (std::size_t w = 0; w < walls_.size(); ++w)
     if (const auto* mesh = std::get_if<body::MeshWall>(&walls_[w].geometry))
       wall_grids_[w] = std::make_unique<contact::TriangleGrid>(*mesh->mesh, std::max(cell_size_, 1e-9));
@@ -101,14 +104,10 @@ void World::add_sphere_pairs(std::uint32_t bi, std::uint32_t bj) {
   const auto push_if_touching = [&](std::uint32_t i, std::uint32_t j) {
     const double reach = sphere_radius_[i] + sphere_radius_[j];
     if ((sphere_center_[i] - sphere_center_[j]).squaredNorm() >= reach * reach) return;
-    Contact c;
-    c.sphere_a = std::min(i, j);
-    c.sphere_b = std::max(i, j);
-    next_contacts_.push_back(c);
+    keys_.push_back({-1, std::min(i, j), std::max(i, j)});
   };
   const std::uint32_t fi = body_first_sphere_[bi], fj = body_first_sphere_[bj];
-  const auto ni = static_cast<std::uint32_t>(shapes_[bodies_.shape[bi]].radius.size());
-  const auto nj = static_cast<std::uint32_t>(shapes_[bodies_.shape[bj]].radius.size());
+  const std::uint32_t ni = body_sphere_count_[bi], nj = body_sphere_count_[bj];
   if (ni == 1 && nj == 1) return push_if_touching(fi, fj);
   // Only the spheres of one body that reach into the other's bounding sphere can touch it: for two clumps
   // meeting tip to tip that is a few of each body's spheres, not all ni * nj pairs.
@@ -128,54 +127,143 @@ void World::add_sphere_pairs(std::uint32_t bi, std::uint32_t bj) {
     for (std::uint32_t j : reaching_b_) push_if_touching(i, j);
 }
 
-void World::find_contacts() {
-  next_contacts_.clear();
-  grid_.build(bodies_.position, cell_size_);
+namespace {
+// A body is trusted to be where the neighbour lists saw it while it has moved less than this fraction of skin/2;
+// the rest of the half skin covers the rounding of the distances compared (ulps of the coordinates).
+constexpr double kSkinUse = 0.9;
+}  // namespace
+
+bool World::neighbours_stale() const {
+  if (!neighbours_built_ || built_position_.size() != bodies_.size() || built_walls_ != walls_.size()) return true;
+  const double limit = 0.5 * kSkinUse * skin_;
+  const double limit2 = limit * limit;
+  // Written so that a NaN displacement counts as stale: the rebuild's grid then reports the diverged state.
+  for (std::size_t b = 0; b < bodies_.size(); ++b)
+    if (!((bodies_.position[b] - built_position_[b]).squaredNorm() < limit2)) return true;
+  return false;
+}
+
+// Why the lists cannot miss a contact. A pair (i, j) left out had |X_i - X_j| >= B_i + B_j + skin at the build
+// (X the centre of mass, B the bounding radius about it). Both bodies have since moved by less than
+// kSkinUse skin / 2, so now |X_i - X_j| > B_i + B_j + (1 - kSkinUse) skin: the bounding spheres, which hold every
+// sphere of the body whatever its orientation, do not overlap, and find_contacts() tests no sphere pair of two
+// bodies whose bounding spheres do not overlap. Likewise a body left out of a wall's list had its bounding sphere
+// grown by skin clear of the wall, so its own bounding sphere still clears it, and so does each of its spheres.
+// Rotation needs no criterion of its own for the same reason: the bounding sphere does not depend on it.
+void World::build_neighbours() {
+  const std::size_t n = bodies_.size();
+  built_position_.assign(bodies_.position.begin(), bodies_.position.end());
+  // Cells of at least the largest pair reach, 2 B_max + skin: only neighbouring cells can hold a pair.
+  grid_.build(bodies_.position, cell_size_ + skin_);
+  near_pairs_.clear();
   grid_.for_each_candidate_pair([&](std::uint32_t bi, std::uint32_t bj) {
-    if (bodies_.fixed[bi] && bodies_.fixed[bj]) return;
-    const double reach = body_bound_[bi] + body_bound_[bj];
+    const double reach = body_bound_[bi] + body_bound_[bj] + skin_;
     if ((bodies_.position[bi] - bodies_.position[bj]).squaredNorm() >= reach * reach) return;
-    add_sphere_pairs(bi, bj);
+    near_pairs_.emplace_back(std::min(bi, bj), std::max(bi, bj));
   });
-  const auto key = [](const Contact& c) { return std::make_tuple(c.wall, c.sphere_a, c.sphere_b); };
-  std::sort(next_contacts_.begin(), next_contacts_.end(), [&](const Contact& a, const Contact& b) { return key(a) < key(b); });
+  // In (i, j) order the touching sphere pairs of spheres come out sorted: no per-step sort.
+  std::sort(near_pairs_.begin(), near_pairs_.end());
+
+  thread_local std::vector<contact::WallHit> hits;
+  wall_near_start_.assign(walls_.size() + 1, 0);
+  wall_near_.clear();
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    // A one-sided rectangle touches only spheres in front of it, but one behind may cross to the front: the
+    // two-sided rectangle is near every sphere the one-sided one may touch within the skin.
+    const body::Wall* probe = &walls_[w];
+    body::Wall two_sided;
+    if (const auto* rect = std::get_if<body::RectangleWall>(&walls_[w].geometry); rect && !rect->two_sided) {
+      two_sided.material = walls_[w].material;
+      body::RectangleWall g = *rect;
+      g.two_sided = true;
+      two_sided.geometry = g;
+      probe = &two_sided;
+    }
+    for (std::uint32_t b = 0; b < n; ++b) {
+      hits.clear();
+      contact::sphere_wall_contacts(bodies_.position[b], body_bound_[b] + skin_, *probe, wall_grids_[w].get(), hits);
+      if (!hits.empty()) wall_near_.push_back(b);
+    }
+    wall_near_start_[w + 1] = static_cast<std::uint32_t>(wall_near_.size());
+  }
+  built_walls_ = walls_.size();
+  neighbours_built_ = true;
+  ++neighbour_builds_;
+}
+
+void World::find_contacts() {
+  if (neighbours_stale()) build_neighbours();
+  keys_.clear();
+  wall_hits_.clear();
+  for (const auto& [bi, bj] : near_pairs_) {
+    if (bodies_.fixed[bi] && bodies_.fixed[bj]) continue;
+    const double reach = body_bound_[bi] + body_bound_[bj];
+    if ((bodies_.position[bi] - bodies_.position[bj]).squaredNorm() >= reach * reach) continue;
+    add_sphere_pairs(bi, bj);
+  }
+  // Spheres of lower bodies have lower indices, so pairs of single spheres are in (a, b) order already; a clump's
+  // spheres pair with several bodies in turn and need the sort.
+  if (!std::is_sorted(keys_.begin(), keys_.end())) std::sort(keys_.begin(), keys_.end());
 
   thread_local std::vector<contact::WallHit> hits;
   thread_local std::vector<std::pair<std::uint32_t, contact::WallHit>> body_hits;
   for (std::size_t w = 0; w < walls_.size(); ++w) {
     const contact::TriangleGrid* grid = wall_grids_[w].get();
-    for (std::uint32_t b = 0; b < bodies_.size(); ++b) {
+    for (std::uint32_t k = wall_near_start_[w]; k < wall_near_start_[w + 1]; ++k) {
+      const std::uint32_t b = wall_near_[k];
       if (bodies_.fixed[b]) continue;
-      const body::Shape& shape = shapes_[bodies_.shape[b]];
       const std::uint32_t first = body_first_sphere_[b];
-      const auto count = static_cast<std::uint32_t>(shape.radius.size());
+      const std::uint32_t count = body_sphere_count_[b];
       if (count > 1) {
         // A clump whose bounding sphere misses the wall cannot touch it: one test instead of one per sphere.
         hits.clear();
-        contact::sphere_wall_contacts(bodies_.position[b], shape.bounding_radius, walls_[w], grid, hits);
+        contact::sphere_wall_contacts(bodies_.position[b], body_bound_[b], walls_[w], grid, hits);
         if (hits.empty()) continue;
       }
       body_hits.clear();
       contact::spheres_wall_contacts(std::span(sphere_center_).subspan(first, count),
                                      std::span(sphere_radius_).subspan(first, count), walls_[w], grid, body_hits);
       for (const auto& [s, h] : body_hits) {
-        Contact c;
-        c.sphere_a = first + s;
-        c.sphere_b = h.element;
-        c.wall = static_cast<std::int32_t>(w);
-        c.normal = h.normal;
-        c.overlap = h.overlap;
-        next_contacts_.push_back(c);
+        keys_.push_back({static_cast<std::int32_t>(w), first + s, h.element});
+        wall_hits_.push_back(h);
       }
     }
   }
   // Wall contacts come out ordered by (wall, sphere, element) already, which is the key order.
+  merge_contacts();
+}
 
-  // Carry histories over: both lists are sorted by the same key, so one merge pass suffices.
+void World::merge_contacts() {
+  const std::size_t n = keys_.size(), walls_from = n - wall_hits_.size();
+  const auto key = [](const Contact& c) { return ContactKey{c.wall, c.sphere_a, c.sphere_b}; };
+  const auto set_wall_hit = [&](Contact& c, std::size_t k) {
+    if (k < walls_from) return;
+    c.normal = wall_hits_[k - walls_from].normal;
+    c.overlap = wall_hits_[k - walls_from].overlap;
+  };
+  // A contact that continues keeps its Contact: its history, and its last results until evaluate_contacts()
+  // overwrites them; a new one starts from a default Contact. Mostly the contacts are those of the last step.
+  bool same = contacts_.size() == n;
+  for (std::size_t k = 0; same && k < n; ++k) same = key(contacts_[k]) == keys_[k];
+  if (same) {
+    for (std::size_t k = walls_from; k < n; ++k) set_wall_hit(contacts_[k], k);
+    return;
+  }
+  // Both lists are in key order: one merge pass carries every continuing contact over.
+  next_contacts_.resize(n);
   std::size_t old = 0;
-  for (Contact& c : next_contacts_) {
-    while (old < contacts_.size() && key(contacts_[old]) < key(c)) ++old;
-    if (old < contacts_.size() && key(contacts_[old]) == key(c)) c.tangential_overlap = contacts_[old].tangential_overlap;
+  for (std::size_t k = 0; k < n; ++k) {
+    while (old < contacts_.size() && key(contacts_[old]) < keys_[k]) ++old;
+    Contact& c = next_contacts_[k];
+    if (old < contacts_.size() && key(contacts_[old]) == keys_[k]) {
+      c = contacts_[old];
+    } else {
+      c = Contact{};
+      c.sphere_a = keys_[k].sphere_a;
+      c.sphere_b = keys_[k].sphere_b;
+      c.wall = keys_[k].wall;
+    }
+    set_wall_hit(c, k);
   }
   contacts_.swap(next_contacts_);
 }

@@ -14,9 +14,11 @@
 
 #include <nlohmann/json_fwd.hpp>
 
+#include <compare>
 #include <cstdint>
 #include <memory>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 namespace cordem::integrate {
@@ -29,6 +31,11 @@ struct WorldConfig {
   /// Broad-phase cell edge, at least the largest sphere diameter; raised to the largest body bounding diameter
   /// (the broad phase pairs bodies). 0 = that diameter.
   double cell_size = 0;
+  /// Verlet skin (m): the neighbour lists hold the body pairs whose bounding spheres were within this distance of
+  /// each other, and the bodies whose bounding sphere was within it of each wall, and are rebuilt once a body has
+  /// moved by nearly skin/2 since. Results do not depend on it. < 0: a tenth of the smallest sphere radius;
+  /// 0: rebuilt every step.
+  double neighbour_skin = -1;
   /// OpenMP threads for the contact loop; results do not depend on it.
   int threads = 1;
   /// Free-flight fast-forward in advance(): while no contact can start (the real gap between the bodies' sphere
@@ -115,6 +122,9 @@ class World {
   const Vec3& sphere_center(std::uint32_t sphere) const { return sphere_center_[sphere]; }
   double sphere_radius(std::uint32_t sphere) const { return sphere_radius_[sphere]; }
   double cell_size() const { return cell_size_; }
+  /// The skin of the neighbour lists (WorldConfig::neighbour_skin resolved), and how often they have been built.
+  double neighbour_skin() const { return skin_; }
+  std::uint64_t neighbour_builds() const { return neighbour_builds_; }
   double smallest_sphere_radius() const;
 
   WorldState state() const { return {bodies_, contacts_, time_, time_offset_, steps_, step_offset_}; }
@@ -132,8 +142,14 @@ class World {
   void update_spheres();
   void compute_forces();
   void find_contacts();
-  /// Appends the touching sphere pairs of two bodies whose bounding spheres overlap.
+  /// True when a body may have moved far enough since the last build of the neighbour lists for them to miss a
+  /// contact (or the bodies or walls have changed, or a position is not finite).
+  bool neighbours_stale() const;
+  void build_neighbours();
+  /// Appends the keys of the touching sphere pairs of two bodies whose bounding spheres overlap.
   void add_sphere_pairs(std::uint32_t body_i, std::uint32_t body_j);
+  /// Makes contacts_ the contacts of keys_ (and wall_hits_), in that order, carrying each continuing contact over.
+  void merge_contacts();
   void evaluate_contacts();
   /// Normal, overlap and contact point of a sphere-sphere contact; the contact point of a wall contact.
   void contact_geometry(Contact& c) const;
@@ -161,11 +177,32 @@ class World {
   std::vector<std::uint32_t> sphere_body_;
   std::vector<std::uint32_t> body_first_sphere_;
   std::vector<double> body_bound_;  // bounding-sphere radius about the centre of mass, per body
+  std::vector<std::uint32_t> body_sphere_count_;
   contact::CellGrid grid_;          // over bodies (centre of mass, bounding sphere)
   double cell_size_ = 0;
   std::vector<std::uint32_t> reaching_a_, reaching_b_;  // scratch of add_sphere_pairs
 
-  std::vector<Contact> contacts_;       // sorted: sphere-sphere by (a, b), then wall contacts by (a, wall, element)
+  // Neighbour (Verlet) lists, valid while every body is within skin/2 of built_position_: the body pairs (i < j,
+  // sorted) whose bounding spheres were closer than skin, and per wall (CSR) the bodies, in order, whose bounding
+  // sphere was closer than skin to it.
+  double skin_ = 0;
+  bool neighbours_built_ = false;
+  std::uint64_t neighbour_builds_ = 0;
+  std::size_t built_walls_ = 0;
+  std::vector<Vec3> built_position_;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> near_pairs_;
+  std::vector<std::uint32_t> wall_near_start_, wall_near_;
+
+  // This step's contacts as found, in contacts_'s order: identities, and each wall contact's normal and overlap.
+  struct ContactKey {  // ordered as contacts_ is: (wall, a, b)
+    std::int32_t wall;
+    std::uint32_t sphere_a, sphere_b;
+    auto operator<=>(const ContactKey&) const = default;
+  };
+  std::vector<ContactKey> keys_;
+  std::vector<contact::WallHit> wall_hits_;
+
+  std::vector<Contact> contacts_;       // sphere-sphere by (a, b), then wall contacts by (wall, a, element)
   std::vector<Contact> next_contacts_;  // scratch for the merge
   // Scratch of share_damping_mass: (wall, body a, body b, contact index), and each contact's S_n.
   std::vector<std::tuple<std::int32_t, std::uint32_t, std::uint32_t, std::uint32_t>> share_order_;
