@@ -243,9 +243,12 @@ void World::merge_contacts() {
   };
   // A contact that continues keeps its Contact: its history, and its last results until evaluate_contacts()
   // overwrites them; a new one starts from a default Contact. Mostly the contacts are those of the last step.
-  bool same = contacts_.size() == n;
-  for (std::size_t k = 0; same && k < n; ++k) same = key(contacts_[k]) == keys_[k];
-  if (same) {
+  // contact_keys_ mirrors contacts_'s identities compactly, so the comparison reads 12 bytes per contact.
+  if (contact_keys_.size() != contacts_.size()) {
+    contact_keys_.resize(contacts_.size());
+    for (std::size_t k = 0; k < contacts_.size(); ++k) contact_keys_[k] = key(contacts_[k]);
+  }
+  if (contact_keys_ == keys_) {
     for (std::size_t k = walls_from; k < n; ++k) set_wall_hit(contacts_[k], k);
     return;
   }
@@ -253,9 +256,9 @@ void World::merge_contacts() {
   next_contacts_.resize(n);
   std::size_t old = 0;
   for (std::size_t k = 0; k < n; ++k) {
-    while (old < contacts_.size() && key(contacts_[old]) < keys_[k]) ++old;
+    while (old < contacts_.size() && contact_keys_[old] < keys_[k]) ++old;
     Contact& c = next_contacts_[k];
-    if (old < contacts_.size() && key(contacts_[old]) == keys_[k]) {
+    if (old < contacts_.size() && contact_keys_[old] == keys_[k]) {
       c = contacts_[old];
     } else {
       c = Contact{};
@@ -266,6 +269,7 @@ void World::merge_contacts() {
     set_wall_hit(c, k);
   }
   contacts_.swap(next_contacts_);
+  contact_keys_.swap(keys_);
 }
 
 void World::contact_geometry(Contact& c) const {
@@ -357,14 +361,20 @@ void World::evaluate_contacts() {
   const double dt = config_.time_step;
   const std::size_t n = contacts_.size();
   // Entering an OpenMP region costs more than a few dozen contacts: small scenes (the collision test) stay serial.
-  parallel_for(config_.threads, n, kParallelContacts, [&](std::size_t k) {
-    Contact& c = contacts_[k];
+  // The shared damping mass needs every contact's geometry first; otherwise each contact is taken through
+  // geometry, law and force reduction in one visit, while its cache lines are at hand.
+  const bool shared = opt.damping_mass == contact::DampingMass::contact_point_shared;
+  const auto prepare = [&](Contact& c) {
     contact_geometry(c);
     c.damping_mass = damping_mass(c);
-  });
-  if (opt.damping_mass == contact::DampingMass::contact_point_shared) share_damping_mass();
+  };
+  if (shared) {
+    parallel_for(config_.threads, n, kParallelContacts, [&](std::size_t k) { prepare(contacts_[k]); });
+    share_damping_mass();
+  }
   const auto evaluate = [&](std::size_t k) {
     Contact& c = contacts_[k];
+    if (!shared) prepare(c);
     const std::uint32_t ia = c.sphere_a;
     const std::uint32_t ba = sphere_body_[ia];
     const double ra = sphere_radius_[ia];
@@ -425,18 +435,8 @@ void World::evaluate_contacts() {
       }
     }
   };
-  parallel_for(config_.threads, n, kParallelContacts, evaluate);
-}
-
-void World::compute_forces() {
-  for (std::size_t b = 0; b < bodies_.size(); ++b) {
-    bodies_.force[b] = bodies_.mass[b] * config_.gravity;
-    bodies_.torque[b].setZero();
-  }
-  find_contacts();
-  evaluate_contacts();
   // Sequential reduction in contact order: bit-identical whatever the thread count.
-  for (const Contact& c : contacts_) {
+  const auto reduce = [&](const Contact& c) {
     const std::uint32_t ba = sphere_body_[c.sphere_a];
     const Vec3 f = c.force_on_a();
     bodies_.force[ba] += f;
@@ -446,7 +446,25 @@ void World::compute_forces() {
       bodies_.force[bb] -= f;
       bodies_.torque[bb] += c.torque_b;
     }
+  };
+  if (config_.threads > 1 && n >= kParallelContacts) {
+    parallel_for(config_.threads, n, kParallelContacts, evaluate);
+    for (const Contact& c : contacts_) reduce(c);
+  } else {
+    for (std::size_t k = 0; k < n; ++k) {
+      evaluate(k);
+      reduce(contacts_[k]);
+    }
   }
+}
+
+void World::compute_forces() {
+  for (std::size_t b = 0; b < bodies_.size(); ++b) {
+    bodies_.force[b] = bodies_.mass[b] * config_.gravity;
+    bodies_.torque[b].setZero();
+  }
+  find_contacts();
+  evaluate_contacts();  // adds the contact forces and torques
 }
 
 void World::first_half(std::size_t b) {
@@ -894,6 +912,7 @@ void World::restore(const WorldState& s) {
   if (!initialized_) initialize();
   bodies_ = s.bodies;
   contacts_ = s.contacts;
+  contact_keys_.clear();
   time_ = s.time;
   time_offset_ = s.time_offset;
   steps_ = s.steps;
@@ -929,6 +948,7 @@ void World::restore(const nlohmann::json& j) {
     bodies_.torque[b] = json_vec(s.at("torque"));
   }
   contacts_.clear();
+  contact_keys_.clear();
   for (const auto& s : j.at("contacts")) {
     Contact c;
     c.sphere_a = s.at("a").get<std::uint32_t>();

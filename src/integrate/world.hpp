@@ -200,6 +200,7 @@ class World {
     auto operator<=>(const ContactKey&) const = default;
   };
   std::vector<ContactKey> keys_;
+  std::vector<ContactKey> contact_keys_;  // those of contacts_ (rebuilt when their counts differ)
   std::vector<contact::WallHit> wall_hits_;
 
   std::vector<Contact> contacts_;       // sphere-sphere by (a, b), then wall contacts by (wall, a, element)
