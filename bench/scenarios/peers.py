@@ -210,6 +210,8 @@ def variants(runner, case):
     elif case.startswith("bulk"):
         for t in (1, 2):
             out.append(("cordem", f"threads{t}", t, lambda t=t: runner.run_cordem(case, t, [])))
+            if runner.baseline and t == 1:
+                out.append(("cordem", "baseline", 1, lambda: runner.run_cordem(case, 1, [], binary=runner.baseline)))
             out.append(("liggghts", "serial" if t == 1 else f"mpi{t}", t, lambda t=t: runner.run_liggghts(case, t)))
             # Yade takes about a minute to build 50k bodies; its 2-thread figure is taken at 10k only.
             if t == 1 or case == "bulk10k":
