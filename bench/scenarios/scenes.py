@@ -306,8 +306,9 @@ def cordem_scene(work, case, info, steps, physics=False):
         # Every step through the collision, so the analyser sees the whole contact.
         out += [f"interval = {dt!r}", 'trigger = "never"', "final_checkpoint = false"]
     else:
-        # Contacts are written at the two samples (start, end) of the dense case only: its contact count.
-        contacts = "true" if case.startswith("touch") else "false"
+        # Contacts are written at the two samples (start, end) of touch10k only: its contact count, for the memory
+        # per contact. touch20k times the stepping: writing its 2 x 61,000 contact rows would add a third.
+        contacts = "true" if case == "touch10k" else "false"
         out += [f"interval = {steps * dt!r}", 'trigger = "never"', "bodies = false", f"contacts = {contacts}",
                 "final_checkpoint = false"]
     name = os.path.join(work, f"cordem_{case}{'_physics' if physics else ''}.toml")

@@ -52,6 +52,7 @@ std::size_t World::add_body(body::TemplateId shape, body::MaterialId material, c
   body_first_sphere_.push_back(static_cast<std::uint32_t>(sphere_center_.size()));
   body_bound_.push_back(s.bounding_radius);
   body_sphere_count_.push_back(static_cast<std::uint32_t>(s.radius.size()));
+  centred_sphere_.push_back(s.radius.size() == 1 && s.local_center[0].isZero() && s.bounding_radius == s.radius[0]);
   for (std::size_t k = 0; k < s.radius.size(); ++k) {
     sphere_center_.push_back(position + bodies_.orientation[i] * s.local_center[k]);
     sphere_radius_.push_back(s.radius[k]);
@@ -199,7 +200,12 @@ void World::find_contacts() {
     if (bodies_.fixed[bi] && bodies_.fixed[bj]) continue;
     const double reach = body_bound_[bi] + body_bound_[bj];
     if ((bodies_.position[bi] - bodies_.position[bj]).squaredNorm() >= reach * reach) continue;
-    add_sphere_pairs(bi, bj);
+    // Two single spheres at their centres of mass with their bounds as radii: the test above was the sphere test,
+    // on the same numbers (update_spheres() copies the position).
+    if (centred_sphere_[bi] && centred_sphere_[bj])
+      keys_.push_back({-1, body_first_sphere_[bi], body_first_sphere_[bj]});
+    else
+      add_sphere_pairs(bi, bj);
   }
   // Spheres of lower bodies have lower indices, so pairs of single spheres are in (a, b) order already; a clump's
   // spheres pair with several bodies in turn and need the sort.

@@ -178,6 +178,7 @@ class World {
   std::vector<std::uint32_t> body_first_sphere_;
   std::vector<double> body_bound_;  // bounding-sphere radius about the centre of mass, per body
   std::vector<std::uint32_t> body_sphere_count_;
+  std::vector<char> centred_sphere_;  // 1: one sphere, at the centre of mass, of the bounding radius
   contact::CellGrid grid_;          // over bodies (centre of mass, bounding sphere)
   double cell_size_ = 0;
   std::vector<std::uint32_t> reaching_a_, reaching_b_;  // scratch of add_sphere_pairs
