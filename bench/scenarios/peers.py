@@ -386,7 +386,8 @@ def main():
         steps = max(10, int(STEPS[case] * args.scale))
         if case != "rig":  # cordem's rig is `cordem collide`
             scenes.cordem_scene(args.work, case, info, steps)
-        if args.cpu and case in ("spheres", "clumps"):  # the same input with a one-step timed run: its set-up CPU
+        # The same input with a one-step timed run: its set-up CPU.
+        if args.cpu and (case in ("spheres", "clumps") or case.startswith("touch")):
             scenes.liggghts_input(args.work, case, info, 2)
             os.replace(os.path.join(args.work, f"in.{case}"), os.path.join(args.work, f"in.{case}_setup"))
         scenes.liggghts_input(args.work, case, info, steps)
