@@ -33,8 +33,8 @@ struct WorldConfig {
   double cell_size = 0;
   /// Verlet skin (m): the neighbour lists hold the body pairs whose bounding spheres were within this distance of
   /// each other, and the bodies whose bounding sphere was within it of each wall, and are rebuilt once a body has
-  /// moved by nearly skin/2 since. Results do not depend on it. < 0: a tenth of the smallest sphere radius;
-  /// 0: rebuilt every step.
+  /// moved by nearly skin/2 since. Results do not depend on it (for any skin above the round-off of the
+  /// coordinates, about 1e-15 of them). < 0: a tenth of the smallest sphere radius; 0: rebuilt every step.
   double neighbour_skin = -1;
   /// OpenMP threads for the contact loop; results do not depend on it.
   int threads = 1;
