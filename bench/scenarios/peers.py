@@ -29,6 +29,7 @@ ROOT = os.path.dirname(os.path.dirname(HERE))
 # Timed steps per case, chosen so that a full run (3 repeats of every code) stays near 10 minutes on a
 # 2-core machine; the collisions run long past separation, which is where a fast-forward pays.
 STEPS = {"spheres": 200000, "clumps": 100000, "bulk10k": 500, "bulk50k": 200, "touch10k": 100,
+         "touch20k": 200,  # the contact-bound bulk figure of docs/performance.md ("Bulk: Verlet list")
          "rig": 240000}  # rig, LIGGGHTS only (cordem's is `cordem collide`, 2.2e5 steps): its grains arrive ~10 ms later
 PHYSICS_STEPS = {"spheres": 500, "clumps": 2000}
 # Yade's bulk step costs about 10x LIGGGHTS'; it runs a quarter of the steps. The spheres fall 0.2 um in
@@ -209,12 +210,16 @@ def variants(runner, case):
     elif case.startswith("bulk"):
         for t in (1, 2):
             out.append(("cordem", f"threads{t}", t, lambda t=t: runner.run_cordem(case, t, [])))
+            if runner.baseline and t == 1:
+                out.append(("cordem", "baseline", 1, lambda: runner.run_cordem(case, 1, [], binary=runner.baseline)))
             out.append(("liggghts", "serial" if t == 1 else f"mpi{t}", t, lambda t=t: runner.run_liggghts(case, t)))
             # Yade takes about a minute to build 50k bodies; its 2-thread figure is taken at 10k only.
             if t == 1 or case == "bulk10k":
                 out.append(("yade", f"threads{t}", t, lambda t=t: runner.run_yade(case, t)))
-    elif case == "touch10k":
+    elif case.startswith("touch"):
         out.append(("cordem", "threads1", 1, lambda: runner.run_cordem(case, 1, [])))
+        if runner.baseline:
+            out.append(("cordem", "baseline", 1, lambda: runner.run_cordem(case, 1, [], binary=runner.baseline)))
         out.append(("liggghts", "serial", 1, lambda: runner.run_liggghts(case, 1)))
         out.append(("yade", "threads1", 1, lambda: runner.run_yade(case, 1)))
     elif case == "rig":
@@ -381,7 +386,8 @@ def main():
         steps = max(10, int(STEPS[case] * args.scale))
         if case != "rig":  # cordem's rig is `cordem collide`
             scenes.cordem_scene(args.work, case, info, steps)
-        if args.cpu and case in ("spheres", "clumps"):  # the same input with a one-step timed run: its set-up CPU
+        # The same input with a one-step timed run: its set-up CPU.
+        if args.cpu and (case in ("spheres", "clumps") or case.startswith("touch")):
             scenes.liggghts_input(args.work, case, info, 2)
             os.replace(os.path.join(args.work, f"in.{case}"), os.path.join(args.work, f"in.{case}_setup"))
         scenes.liggghts_input(args.work, case, info, steps)
