@@ -15,6 +15,8 @@
 #include <span>
 #include <stdexcept>
 #include <tuple>
+#include <type_traits>
+#include <variant>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -41,7 +43,11 @@ constexpr std::size_t kParallelBodies = 1024;
 
 World::World(WorldConfig config, std::vector<body::Material> materials, body::PairTable pairs,
              std::vector<body::Shape> shapes)
-    : config_(std::move(config)), materials_(std::move(materials)), pairs_(std::move(pairs)), shapes_(std::move(shapes)) {}
+    : config_(std::move(config)),
+      law_(contact::make_law(config_.contact)),
+      materials_(std::move(materials)),
+      pairs_(std::move(pairs)),
+      shapes_(std::move(shapes)) {}
 
 std::size_t World::add_body(body::TemplateId shape, body::MaterialId material, const Vec3& position,
                             const Vec3& velocity, const Quat& orientation, const Vec3& angular_velocity,
@@ -194,36 +200,46 @@ void World::contact_geometry(Contact& c) const {
   c.point = xa - (ra - 0.5 * c.overlap) * c.normal;
 }
 
+template <contact::DampingMass Rule>
 double World::damping_mass(const Contact& c) const {
-  const contact::DampingMass rule = config_.contact.damping_mass;
   const std::uint32_t ba = sphere_body_[c.sphere_a];
-  if (rule == contact::DampingMass::contact_point || rule == contact::DampingMass::contact_point_shared) {
+  if constexpr (Rule == contact::DampingMass::contact_point || Rule == contact::DampingMass::contact_point_shared) {
     // 1/m = sum over both bodies of 1/M + (r x n)^T I^-1 (r x n); a wall or fixed body adds nothing.
     double inverse = bodies_.inverse_mass_at(ba, c.point, c.normal);
     if (!c.is_wall()) inverse += bodies_.inverse_mass_at(sphere_body_[c.sphere_b], c.point, c.normal);
     return inverse > 0.0 ? 1.0 / inverse : std::numeric_limits<double>::infinity();
-  }
-  // The other rules give each side a mass and combine them as m1 m2 / (m1 + m2).
-  const auto side = [&](std::uint32_t body, std::uint32_t sphere) {
-    if (bodies_.fixed[body]) return std::numeric_limits<double>::infinity();
-    const double r = sphere_radius_[sphere];
-    switch (rule) {
-      case contact::DampingMass::element:
+  } else {
+    // The other rules give each side a mass and combine them as m1 m2 / (m1 + m2).
+    const auto side = [&](std::uint32_t body, std::uint32_t sphere) {
+      if (bodies_.fixed[body]) return std::numeric_limits<double>::infinity();
+      const double r = sphere_radius_[sphere];
+      if constexpr (Rule == contact::DampingMass::element) {
         return materials_[bodies_.material[body]].density * (4.0 / 3.0) * kPi * r * r * r;
-      case contact::DampingMass::sphere_share: {
+      } else if constexpr (Rule == contact::DampingMass::sphere_share) {
         // Per-sphere share of the body mass (V14 alternative), by sphere volume.
         const body::Shape& s = shapes_[bodies_.shape[body]];
         double total = 0;
         for (double q : s.radius) total += q * q * q;
         return bodies_.mass[body] * r * r * r / total;
+      } else {
+        return bodies_.mass[body];
       }
-      default: return bodies_.mass[body];
-    }
-  };
-  const double ma = side(ba, c.sphere_a);
-  if (c.is_wall()) return ma;
-  const double mb = side(sphere_body_[c.sphere_b], c.sphere_b);
-  return std::isinf(ma) ? mb : (std::isinf(mb) ? ma : ma * mb / (ma + mb));
+    };
+    const double ma = side(ba, c.sphere_a);
+    if (c.is_wall()) return ma;
+    const double mb = side(sphere_body_[c.sphere_b], c.sphere_b);
+    return std::isinf(ma) ? mb : (std::isinf(mb) ? ma : ma * mb / (ma + mb));
+  }
+}
+
+template <contact::DampingMass Rule>
+void World::prepare_contacts() {
+  // Entering an OpenMP region costs more than a few dozen contacts: small scenes (the collision test) stay serial.
+  parallel_for(config_.threads, contacts_.size(), kParallelContacts, [&](std::size_t k) {
+    Contact& c = contacts_[k];
+    contact_geometry(c);
+    c.damping_mass = damping_mass<Rule>(c);
+  });
 }
 
 void World::share_damping_mass() {
@@ -265,16 +281,23 @@ void World::share_damping_mass() {
 }
 
 void World::evaluate_contacts() {
-  const contact::ContactOptions& opt = config_.contact;
+  switch (config_.contact.damping_mass) {
+    case contact::DampingMass::edem: prepare_contacts<contact::DampingMass::edem>(); break;
+    case contact::DampingMass::contact_point: prepare_contacts<contact::DampingMass::contact_point>(); break;
+    case contact::DampingMass::contact_point_shared:
+      prepare_contacts<contact::DampingMass::contact_point_shared>();
+      share_damping_mass();
+      break;
+    case contact::DampingMass::element: prepare_contacts<contact::DampingMass::element>(); break;
+    case contact::DampingMass::sphere_share: prepare_contacts<contact::DampingMass::sphere_share>(); break;
+  }
+  std::visit([&](const auto& law) { evaluate_contacts_with(law); }, law_);
+}
+
+template <class Law>
+void World::evaluate_contacts_with(const Law& law) {
   const double dt = config_.time_step;
   const std::size_t n = contacts_.size();
-  // Entering an OpenMP region costs more than a few dozen contacts: small scenes (the collision test) stay serial.
-  parallel_for(config_.threads, n, kParallelContacts, [&](std::size_t k) {
-    Contact& c = contacts_[k];
-    contact_geometry(c);
-    c.damping_mass = damping_mass(c);
-  });
-  if (opt.damping_mass == contact::DampingMass::contact_point_shared) share_damping_mass();
   const auto evaluate = [&](std::size_t k) {
     Contact& c = contacts_[k];
     const std::uint32_t ia = c.sphere_a;
@@ -299,7 +322,7 @@ void World::evaluate_contacts() {
     c.relative_velocity = va - vb;
     const body::PairParams& pp = pairs_.get(bodies_.material[ba], mat_b);
     const contact::HertzMindlinInput in{c.normal, c.overlap, c.relative_velocity, radius_eff, c.damping_mass};
-    const contact::HertzMindlinResult r = contact::hertz_mindlin(pp, in, c.tangential_overlap, dt, opt);
+    const contact::HertzMindlinResult r = law.evaluate(pp, in, c.tangential_overlap, dt);
     c.normal_elastic = r.normal_elastic;
     c.normal_damping = r.normal_damping;
     c.normal_stiffness = r.normal_stiffness;
@@ -308,33 +331,21 @@ void World::evaluate_contacts() {
     c.sliding = r.sliding;
     const Vec3 f = c.force_on_a();
     c.torque_a = arm_a.cross(f);
-    c.torque_b = c.is_wall() ? Vec3::Zero() : Vec3((c.point - bodies_.position[bb]).cross(-f));
-
-    const double rolling_force = opt.rolling_force == contact::RollingForce::total ? r.normal_total() : r.normal_elastic;
-    switch (opt.rolling) {
-      case contact::RollingModel::none: break;
-      case contact::RollingModel::edem_cdt: {
-        const bool by_radius = opt.rolling_lever == contact::RollingLever::sphere_radius;
-        c.torque_a += contact::edem_rolling_torque(pp.rolling_friction, rolling_force, by_radius ? ra : arm_a.norm(),
-                                                   bodies_.angular_velocity[ba], c.normal, opt.rolling_tangent_projection);
-        if (!c.is_wall()) {
-          const double lever_b = by_radius ? rb : (c.point - bodies_.position[bb]).norm();
-          c.torque_b += contact::edem_rolling_torque(pp.rolling_friction, rolling_force, lever_b,
-                                                     bodies_.angular_velocity[bb], c.normal,
-                                                     opt.rolling_tangent_projection);
-        }
-        break;
-      }
-      case contact::RollingModel::liggghts_cdt: {
-        // spec §3.5: relative omega, effective radius, equal and opposite; walls use the particle's own omega.
-        const Vec3 w_rel = c.is_wall() ? bodies_.angular_velocity[ba]
-                                       : Vec3(bodies_.angular_velocity[ba] - bodies_.angular_velocity[bb]);
-        const Vec3 tau = -contact::edem_rolling_torque(pp.rolling_friction, rolling_force, radius_eff, w_rel, c.normal,
-                                                       opt.rolling_tangent_projection);
-        c.torque_a -= tau;
-        if (!c.is_wall()) c.torque_b += tau;
-        break;
-      }
+    const Vec3 arm_b = c.is_wall() ? Vec3::Zero() : Vec3(c.point - bodies_.position[bb]);
+    c.torque_b = c.is_wall() ? Vec3::Zero() : Vec3(arm_b.cross(-f));
+    if constexpr (!std::is_same_v<typename Law::rolling_type, contact::NoRolling>) {
+      const contact::RollingInput rolling{c.normal,
+                                          bodies_.angular_velocity[ba],
+                                          c.is_wall() ? Vec3::Zero() : bodies_.angular_velocity[bb],
+                                          arm_a,
+                                          arm_b,
+                                          ra,
+                                          rb,
+                                          radius_eff,
+                                          c.is_wall()};
+      const contact::RollingTorques t = law.rolling_torques(pp, r, rolling);
+      c.torque_a += t.a;
+      if (!c.is_wall()) c.torque_b += t.b;
     }
   };
   parallel_for(config_.threads, n, kParallelContacts, evaluate);

@@ -8,6 +8,7 @@
 #include "body/material.hpp"
 #include "body/wall.hpp"
 #include "contact/cell_grid.hpp"
+#include "contact/laws.hpp"
 #include "contact/options.hpp"
 #include "contact/wall_contact.hpp"
 #include "core/types.hpp"
@@ -137,8 +138,15 @@ class World {
   void evaluate_contacts();
   /// Normal, overlap and contact point of a sphere-sphere contact; the contact point of a wall contact.
   void contact_geometry(Contact& c) const;
-  /// The dashpot mass of one contact by config.contact.damping_mass, before any sharing.
+  /// The dashpot mass of one contact by rule Rule (config.contact.damping_mass), before any sharing.
+  template <contact::DampingMass Rule>
   double damping_mass(const Contact& c) const;
+  /// Geometry and dashpot mass of every contact, the loop instantiated for one rule.
+  template <contact::DampingMass Rule>
+  void prepare_contacts();
+  /// Forces and torques of every contact, the loop instantiated for one law.
+  template <class Law>
+  void evaluate_contacts_with(const Law& law);
   /// contact_point_shared: scales each contact's mass by its share S_k / sum S_j of its body pair's stiffness.
   void share_damping_mass();
   /// Steps (<= max_steps) over which no contact can start, or 0 when fast-forwarding is not worth it.
@@ -148,6 +156,7 @@ class World {
   void second_half(std::size_t body);
 
   WorldConfig config_;
+  contact::ContactLaw law_;  // config_.contact as a law, chosen once
   std::vector<body::Material> materials_;
   body::PairTable pairs_;
   std::vector<body::Shape> shapes_;
