@@ -54,12 +54,14 @@ void BM_WorldStepSpheres(benchmark::State& state) {
 }
 BENCHMARK(BM_WorldStepSpheres)->Arg(10000)->Arg(50000)->Unit(benchmark::kMillisecond);
 
-// The rig's slide: one maize grain (42 spheres) lying on a 50 deg steel plate, stepped as it slides.
+// The rig's slide: one maize grain (42 spheres) lying on a 50 deg steel plate, stepped as it slides; the argument
+// switches the energy account (WorldConfig::track_energy) on.
 void BM_GrainSlideStep(benchmark::State& state) {
   const auto grain = scene::default_grain();
   const auto maize = testing::make_material(2 * 1.37e8 * 1.4, 0.4, 1164);
   const auto steel = testing::make_material(2 * 7e10 * 1.3, 0.3, 7850, "steel");
-  auto world = testing::make_world({maize, steel}, {0.5, 0.372, 0.0607}, {*grain}, 9.19e-7, Vec3(0, 0, -9.81));
+  auto world = testing::make_world({maize, steel}, {0.5, 0.372, 0.0607}, {*grain}, 9.19e-7, Vec3(0, 0, -9.81), {}, 1,
+                                   true, state.range(0) != 0);
   const double beta = 50 * kPi / 180;
   const Vec3 down(std::cos(beta), 0, -std::sin(beta)), n(std::sin(beta), 0, std::cos(beta));
   Mat3 axes;
@@ -75,7 +77,7 @@ void BM_GrainSlideStep(benchmark::State& state) {
   for (auto _ : state) world.step();
   state.counters["contacts"] = static_cast<double>(world.contacts().size());
 }
-BENCHMARK(BM_GrainSlideStep)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_GrainSlideStep)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 // Two grains approaching in free flight, contact detection every step (fast-forward off) or not (on).
 void BM_TwoGrainsFlightStep(benchmark::State& state) {

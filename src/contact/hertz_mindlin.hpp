@@ -28,6 +28,8 @@ struct HertzMindlinResult {
   double normal_stiffness = 0;    // S_n = 2 E* sqrt(R* delta_n)
   double normal_damping_coefficient = 0;  // c_n = 2 sqrt(5/6) |beta| sqrt(S_n m*)
   double tangential_stiffness = 0;        // S_t = 8 G* sqrt(R* delta_n)
+  /// Energy the Coulomb cap took from the spring in this evaluation: (|F_t,trial|^2 - |F_t|^2) / (2 S_t) >= 0.
+  double sliding_dissipation = 0;
   bool sliding = false;
   double normal_total() const { return normal_elastic + normal_damping; }
   /// Elastic energy of the Hertz spring, integral of F_n^el d delta = (2/5) F_n^el delta = (8/15) E* sqrt(R*) delta^2.5.
@@ -108,6 +110,7 @@ HertzMindlinResult hertz_mindlin_step(const body::PairParams& pair, const HertzM
     out.sliding = true;
     out.tangential = spring_norm > 0.0 ? Vec3(spring * (cap / spring_norm)) : Vec3::Zero();
     tangential_overlap = -out.tangential / tangential_stiffness;
+    out.sliding_dissipation = (spring_norm * spring_norm - cap * cap) / (2.0 * tangential_stiffness);
   } else {
     out.tangential = spring - c_t * v_t;
   }

@@ -38,6 +38,15 @@ void parallel_for(int threads, std::size_t n, std::size_t serial_below, F&& f) {
   }
 }
 constexpr std::size_t kParallelContacts = 256;
+
+// Rotational kinetic energy sum_k L_k^2 / (2 I_k) of a NO_SQUISH rotor (q, p).
+double rotor_energy(const Quat4& q, const Quat4& p, const Vec3& inertia) {
+  const Vec3 l = no_squish_body_momentum(q, p);
+  double k = 0;
+  for (int i = 0; i < 3; ++i)
+    if (inertia[i] > 0.0) k += 0.5 * l[i] * l[i] / inertia[i];
+  return k;
+}
 constexpr std::size_t kParallelBodies = 1024;
 }  // namespace
 
@@ -62,6 +71,7 @@ std::size_t World::add_body(body::TemplateId shape, body::MaterialId material, c
     sphere_radius_.push_back(s.radius[k]);
     sphere_body_.push_back(static_cast<std::uint32_t>(i));
   }
+  rotation_error_.push_back(0.0);
   return i;
 }
 
@@ -86,6 +96,8 @@ void World::initialize() {
       wall_grids_[w] = std::make_unique<contact::TriangleGrid>(*mesh->mesh, std::max(cell_size_, 1e-9));
   update_spheres();
   compute_forces();
+  if (config_.track_energy) account_energy(true);
+  energy_primed_ = config_.track_energy;
   initialized_ = true;
 }
 
@@ -183,7 +195,28 @@ void World::find_contacts() {
     while (old < contacts_.size() && key(contacts_[old]) < key(c)) ++old;
     if (old < contacts_.size() && key(contacts_[old]) == key(c)) c.tangential_overlap = contacts_[old].tangential_overlap;
   }
+  if (config_.track_energy) carry_energy();
   contacts_.swap(next_contacts_);
+}
+
+void World::carry_energy() {
+  const auto key = [](const Contact& c) { return std::make_tuple(c.wall, c.sphere_a, c.sphere_b); };
+  energy_.resize(contacts_.size());
+  next_energy_.assign(next_contacts_.size(), contact::ContactEnergy{});
+  // A contact that ended did the first half of the step's work with its last force and the second with none;
+  // its stored energy left without work (it is in the residual). Serial, in key order: deterministic.
+  const auto close = [&](std::size_t k) {
+    contact::EnergyAccount a = energy_[k].account;
+    contact::advance(a, energy_[k].power, contact::ContactPower{}, 0.0, 0.0, 0.0, config_.time_step);
+    ended_energy_ += a;
+  };
+  std::size_t old = 0;
+  for (std::size_t k = 0; k < next_contacts_.size(); ++k) {
+    while (old < contacts_.size() && key(contacts_[old]) < key(next_contacts_[k])) close(old++);
+    if (old < contacts_.size() && key(contacts_[old]) == key(next_contacts_[k])) next_energy_[k] = energy_[old++];
+  }
+  while (old < contacts_.size()) close(old++);
+  energy_.swap(next_energy_);
 }
 
 void World::contact_geometry(Contact& c) const {
@@ -291,10 +324,15 @@ void World::evaluate_contacts() {
     case contact::DampingMass::element: prepare_contacts<contact::DampingMass::element>(); break;
     case contact::DampingMass::sphere_share: prepare_contacts<contact::DampingMass::sphere_share>(); break;
   }
-  std::visit([&](const auto& law) { evaluate_contacts_with(law); }, law_);
+  std::visit(
+      [&](const auto& law) {
+        if (config_.track_energy) evaluate_contacts_with<std::decay_t<decltype(law)>, true>(law);
+        else evaluate_contacts_with<std::decay_t<decltype(law)>, false>(law);
+      },
+      law_);
 }
 
-template <class Law>
+template <class Law, bool Energy>
 void World::evaluate_contacts_with(const Law& law) {
   const double dt = config_.time_step;
   const std::size_t n = contacts_.size();
@@ -346,9 +384,64 @@ void World::evaluate_contacts_with(const Law& law) {
       const contact::RollingTorques t = law.rolling_torques(pp, r, rolling);
       c.torque_a += t.a;
       if (!c.is_wall()) c.torque_b += t.b;
+      if constexpr (Energy) energy_[k].rolling_a = t.a, energy_[k].rolling_b = t.b;
+    }
+    if constexpr (Energy) {
+      energy_[k].tangential_stiffness = r.tangential_stiffness;
+      energy_[k].sliding_dissipation = r.sliding_dissipation;
     }
   };
   parallel_for(config_.threads, n, kParallelContacts, evaluate);
+}
+
+void World::account_energy(bool start) {
+  const double dt = config_.time_step;
+  parallel_for(config_.threads, contacts_.size(), kParallelContacts, [&](std::size_t k) {
+    const Contact& c = contacts_[k];
+    contact::ContactEnergy& e = energy_[k];
+    const std::uint32_t ba = sphere_body_[c.sphere_a];
+    const Vec3& wa = bodies_.angular_velocity[ba];
+    Vec3 v = bodies_.velocity[ba] + wa.cross(c.point - bodies_.position[ba]);
+    Vec3 wb = Vec3::Zero();
+    if (!c.is_wall()) {
+      const std::uint32_t bb = sphere_body_[c.sphere_b];
+      wb = bodies_.angular_velocity[bb];
+      v -= bodies_.velocity[bb] + wb.cross(c.point - bodies_.position[bb]);
+    }
+    const contact::ContactForces f{c.normal,  c.normal_elastic, c.normal_damping,
+                                   c.tangential, Vec3(-e.tangential_stiffness * c.tangential_overlap),
+                                   c.sliding, e.rolling_a, e.rolling_b};
+    const contact::ContactPower now = contact::contact_power(f, v, wa, wb);
+    const double normal_energy = 0.4 * c.normal_elastic * c.overlap;  // (2/5) F_n^el delta
+    const double tangential_energy = 0.5 * e.tangential_stiffness * c.tangential_overlap.squaredNorm();
+    if (start) {
+      e.account.normal_elastic = normal_energy;
+      e.account.tangential_elastic = tangential_energy;
+    } else {
+      contact::advance(e.account, e.power, now, normal_energy, tangential_energy, e.sliding_dissipation, dt);
+    }
+    e.power = now;
+  });
+}
+
+EnergyBudget World::energy_budget() const {
+  EnergyBudget e;
+  const double dt = config_.time_step;
+  for (std::size_t b = 0; b < bodies_.size(); ++b) {
+    if (bodies_.fixed[b]) continue;
+    e.kinetic += bodies_.translational_energy(b) + bodies_.rotational_energy(b);
+    e.potential -= bodies_.mass[b] * config_.gravity.dot(bodies_.position[b]);
+    const Vec3 contact_force = bodies_.force[b] - bodies_.mass[b] * config_.gravity;
+    const Vec3 body_torque = bodies_.orientation[b].conjugate() * bodies_.torque[b];
+    double kick = contact_force.squaredNorm() / bodies_.mass[b];
+    for (int k = 0; k < 3; ++k)
+      if (bodies_.principal_inertia[b][k] > 0.0) kick += body_torque[k] * body_torque[k] / bodies_.principal_inertia[b][k];
+    e.verlet += 0.125 * dt * dt * kick;
+    e.rotation_integrator += rotation_error_[b];
+  }
+  e.contacts = ended_energy_;
+  for (const contact::ContactEnergy& c : energy_) e.contacts += c.account;
+  return e;
 }
 
 void World::compute_forces() {
@@ -389,15 +482,22 @@ void World::first_half(std::size_t b) {
     Quat4& p = bodies_.rotor_momentum[b];
     // A zero torque (free flight) would add exactly zero: skipping it keeps the bits and a third of the cost.
     if (!bodies_.torque[b].isZero(0.0)) no_squish_kick(q, p, bodies_.orientation[b].conjugate() * bodies_.torque[b], 0.5 * dt);
+    const bool track = config_.track_energy && track_rotation_;
+    const double before = track ? rotor_energy(q, p, inertia) : 0.0;
     no_squish_free_rotation(q, p, inertia, dt);
     q.normalize();
+    if (track) rotation_error_[b] += rotor_energy(q, p, inertia) - before;
     bodies_.orientation[b] = to_quat(q);
     const Vec3 wb = no_squish_body_momentum(q, p).cwiseQuotient(inertia.cwiseMax(1e-300));
     bodies_.angular_velocity[b] = bodies_.orientation[b] * wb;
   } else {
     Vec3 l = bodies_.angular_momentum(b) + 0.5 * dt * bodies_.torque[b];
+    const bool track = config_.track_energy && track_rotation_;
+    const double before =
+        track ? 0.5 * l.dot(angular_velocity_from_momentum(bodies_.orientation[b], l, inertia)) : 0.0;
     bodies_.orientation[b] = richardson_rotate(bodies_.orientation[b], l, inertia, dt);
     bodies_.angular_velocity[b] = angular_velocity_from_momentum(bodies_.orientation[b], l, inertia);
+    if (track) rotation_error_[b] += 0.5 * l.dot(bodies_.angular_velocity[b]) - before;
   }
 }
 
@@ -433,6 +533,10 @@ void World::step() {
   parallel_for(config_.threads, bodies_.size(), kParallelBodies, [&](std::size_t b) {
     if (!bodies_.fixed[b]) second_half(b);
   });
+  if (config_.track_energy) {
+    account_energy(!energy_primed_);
+    energy_primed_ = true;
+  }
   ++steps_;
   ++steps_taken_;
   // time = steps * dt rather than accumulated sums, so long runs and restarts agree exactly.
@@ -714,6 +818,15 @@ void World::fast_forward(std::uint64_t steps) {
   };
   thread_local std::vector<Rotor> rotors;
   rotors.clear();
+  // Without torques the only change of rotational energy is the rotation integrator's own: measured over the
+  // whole flight instead of per step.
+  const bool track = config_.track_energy;
+  thread_local std::vector<double> rotational_before;
+  if (track) {
+    rotational_before.resize(bodies_.size());
+    for (std::size_t b = 0; b < bodies_.size(); ++b) rotational_before[b] = bodies_.rotational_energy(b);
+    track_rotation_ = false;
+  }
   for (std::size_t b = 0; b < bodies_.size(); ++b) {
     if (bodies_.fixed[b]) continue;
     if (config_.exact_free_flight && exact_flight(b)) continue;
@@ -745,8 +858,15 @@ void World::fast_forward(std::uint64_t steps) {
                         .cwiseQuotient(bodies_.principal_inertia[r.body].cwiseMax(1e-300));
     bodies_.angular_velocity[r.body] = bodies_.orientation[r.body] * wb;
   }
+  if (track) {
+    track_rotation_ = true;
+    for (std::size_t b = 0; b < bodies_.size(); ++b)
+      if (!bodies_.fixed[b] && shapes_[bodies_.shape[b]].radius.size() > 1)
+        rotation_error_[b] += bodies_.rotational_energy(b) - rotational_before[b];
+  }
   update_spheres();
   compute_forces();
+  if (track) account_energy(!energy_primed_);
   steps_ += steps;
   ++steps_taken_;
   time_ = time_offset_ + static_cast<double>(steps_ - step_offset_) * config_.time_step;
@@ -821,6 +941,16 @@ void World::restore(const WorldState& s) {
   time_offset_ = s.time_offset;
   steps_ = s.steps;
   step_offset_ = s.step_offset;
+  energy_primed_ = config_.track_energy && s.contact_energy.size() == contacts_.size();
+  if (energy_primed_) {
+    energy_ = s.contact_energy;
+    ended_energy_ = s.ended_energy;
+    rotation_error_ = s.rotation_error;
+  } else {
+    energy_.assign(config_.track_energy ? contacts_.size() : 0, contact::ContactEnergy{});
+    ended_energy_ = {};
+    rotation_error_.assign(bodies_.size(), 0.0);
+  }
   update_spheres();
 }
 
@@ -875,6 +1005,11 @@ void World::restore(const nlohmann::json& j) {
     c.sliding = s.at("sliding").get<bool>();
     contacts_.push_back(c);
   }
+  // The checkpoint format keeps no energy terms: a new account starts with the next step.
+  energy_.assign(config_.track_energy ? contacts_.size() : 0, contact::ContactEnergy{});
+  ended_energy_ = {};
+  rotation_error_.assign(bodies_.size(), 0.0);
+  energy_primed_ = false;
   update_spheres();
 }
 

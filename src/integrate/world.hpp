@@ -8,6 +8,7 @@
 #include "body/material.hpp"
 #include "body/wall.hpp"
 #include "contact/cell_grid.hpp"
+#include "contact/energy.hpp"
 #include "contact/laws.hpp"
 #include "contact/options.hpp"
 #include "contact/wall_contact.hpp"
@@ -43,6 +44,9 @@ struct WorldConfig {
   /// Clearance a fast-forward keeps between bounding spheres, and to walls, when it ends (m); a recorder that
   /// samples by proximity sets its trigger margin here so no sample inside that margin is skipped.
   double fast_forward_margin = 0;
+  /// Keep the energy account (docs/energy.md): per contact and per world, the elastic energy stored, the energy
+  /// dissipated by each term, and the budget that closes with them. Reads the state, never changes it.
+  bool track_energy = true;
 };
 
 /// One element contact (sphere-sphere or sphere-wall) with its history and this step's results.
@@ -77,6 +81,26 @@ struct WorldState {
   std::vector<Contact> contacts;
   double time = 0, time_offset = 0;
   std::uint64_t steps = 0, step_offset = 0;
+  // The energy account (WorldConfig::track_energy).
+  std::vector<contact::ContactEnergy> contact_energy;
+  contact::EnergyAccount ended_energy;
+  std::vector<double> rotation_error;
+};
+
+/// The energy budget of a world (docs/energy.md). Over fixed steps total() stays constant to round-off: the
+/// contact terms are minus the work the contact forces did on the bodies, summed exactly as the integrator's kicks
+/// apply them.
+struct EnergyBudget {
+  double kinetic = 0;    // translational and rotational, moving bodies
+  double potential = 0;  // -sum m g . x
+  /// dt^2/8 sum_b (|F_b - m_b g|^2 / m_b + T_b . I_b^-1 T_b): velocity Verlet's half-kick term, zero without contact
+  /// forces (docs/energy.md).
+  double verlet = 0;
+  contact::EnergyAccount contacts;  // all contacts, ended ones included
+  /// Kinetic energy the rotation integrator itself changed (NO_SQUISH's split free rotor, Richardson's
+  /// extrapolation; zero for single spheres): an error of the integrator, O(dt^2), not of a contact law.
+  double rotation_integrator = 0;
+  double total() const { return kinetic + potential + verlet + contacts.total() - rotation_integrator; }
 };
 
 class World {
@@ -118,7 +142,14 @@ class World {
   double cell_size() const { return cell_size_; }
   double smallest_sphere_radius() const;
 
-  WorldState state() const { return {bodies_, contacts_, time_, time_offset_, steps_, step_offset_}; }
+  WorldState state() const {
+    return {bodies_, contacts_, time_, time_offset_, steps_, step_offset_, energy_, ended_energy_, rotation_error_};
+  }
+  /// Energy records parallel to contacts() (config.track_energy; empty otherwise).
+  const std::vector<contact::ContactEnergy>& contact_energy() const { return energy_; }
+  /// The budget at the current step (config.track_energy). A JSON restore starts a new account: the step across
+  /// it is not counted (the checkpoint format keeps no energy terms).
+  EnergyBudget energy_budget() const;
   /// Restores a state taken from a World with the same bodies and walls (contact parameters may differ).
   void restore(const WorldState& s);
 
@@ -145,8 +176,12 @@ class World {
   template <contact::DampingMass Rule>
   void prepare_contacts();
   /// Forces and torques of every contact, the loop instantiated for one law.
-  template <class Law>
+  template <class Law, bool Energy>
   void evaluate_contacts_with(const Law& law);
+  /// Carries the energy records over from contacts_ to next_contacts_ and closes those of ended contacts.
+  void carry_energy();
+  /// Advances every contact's energy account to this evaluation (start: only records it).
+  void account_energy(bool start);
   /// contact_point_shared: scales each contact's mass by its share S_k / sum S_j of its body pair's stiffness.
   void share_damping_mass();
   /// Steps (<= max_steps) over which no contact can start, or 0 when fast-forwarding is not worth it.
@@ -176,6 +211,11 @@ class World {
 
   std::vector<Contact> contacts_;       // sorted: sphere-sphere by (a, b), then wall contacts by (a, wall, element)
   std::vector<Contact> next_contacts_;  // scratch for the merge
+  std::vector<contact::ContactEnergy> energy_, next_energy_;  // parallel to contacts_, next_contacts_
+  contact::EnergyAccount ended_energy_;
+  std::vector<double> rotation_error_;  // per body
+  bool energy_primed_ = false;  // energy_ holds the powers of the evaluation before the next one
+  bool track_rotation_ = true;  // off inside fast_forward(), which accounts the rotation itself
   // Scratch of share_damping_mass: (wall, body a, body b, contact index), and each contact's S_n.
   std::vector<std::tuple<std::int32_t, std::uint32_t, std::uint32_t, std::uint32_t>> share_order_;
   std::vector<double> share_stiffness_;

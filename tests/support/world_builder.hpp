@@ -43,7 +43,8 @@ inline body::Shape clump_shape(const std::vector<Vec3>& centers, const std::vect
 /// Builds a world with materials[0..n) and one interaction used for every material pair.
 inline integrate::World make_world(const std::vector<body::Material>& materials, const body::Interaction& interaction,
                                    std::vector<body::Shape> shapes, double dt, Vec3 gravity = Vec3::Zero(),
-                                   contact::ContactOptions options = {}, int threads = 1, bool fast_forward = true) {
+                                   contact::ContactOptions options = {}, int threads = 1, bool fast_forward = true,
+                                   bool track_energy = true) {
   body::PairTable pairs(materials.size());
   for (std::size_t a = 0; a < materials.size(); ++a)
     for (std::size_t b = a; b < materials.size(); ++b)
@@ -55,6 +56,7 @@ inline integrate::World make_world(const std::vector<body::Material>& materials,
   config.contact = options;
   config.threads = threads;
   config.fast_forward = fast_forward;
+  config.track_energy = track_energy;
   return integrate::World(config, materials, pairs, std::move(shapes));
 }
 
