@@ -324,17 +324,13 @@ void World::evaluate_contacts() {
     case contact::DampingMass::element: prepare_contacts<contact::DampingMass::element>(); break;
     case contact::DampingMass::sphere_share: prepare_contacts<contact::DampingMass::sphere_share>(); break;
   }
-  std::visit(
-      [&](const auto& law) {
-        if (config_.track_energy) evaluate_contacts_with<std::decay_t<decltype(law)>, true>(law);
-        else evaluate_contacts_with<std::decay_t<decltype(law)>, false>(law);
-      },
-      law_);
+  std::visit([&](const auto& law) { evaluate_contacts_with(law); }, law_);
 }
 
-template <class Law, bool Energy>
+template <class Law>
 void World::evaluate_contacts_with(const Law& law) {
   const double dt = config_.time_step;
+  const bool energy = config_.track_energy;
   const std::size_t n = contacts_.size();
   const auto evaluate = [&](std::size_t k) {
     Contact& c = contacts_[k];
@@ -384,9 +380,9 @@ void World::evaluate_contacts_with(const Law& law) {
       const contact::RollingTorques t = law.rolling_torques(pp, r, rolling);
       c.torque_a += t.a;
       if (!c.is_wall()) c.torque_b += t.b;
-      if constexpr (Energy) energy_[k].rolling_a = t.a, energy_[k].rolling_b = t.b;
+      if (energy) energy_[k].rolling_a = t.a, energy_[k].rolling_b = t.b;
     }
-    if constexpr (Energy) {
+    if (energy) {
       energy_[k].tangential_stiffness = r.tangential_stiffness;
       energy_[k].sliding_dissipation = r.sliding_dissipation;
     }

@@ -45,8 +45,9 @@ struct WorldConfig {
   /// samples by proximity sets its trigger margin here so no sample inside that margin is skipped.
   double fast_forward_margin = 0;
   /// Keep the energy account (docs/energy.md): per contact and per world, the elastic energy stored, the energy
-  /// dissipated by each term, and the budget that closes with them. Reads the state, never changes it.
-  bool track_energy = true;
+  /// dissipated by each term, and the budget that closes with them. Reads the state, never changes it; off by
+  /// default because it costs about 20 ns per contact and step (a quarter of a contact's force evaluation).
+  bool track_energy = false;
 };
 
 /// One element contact (sphere-sphere or sphere-wall) with its history and this step's results.
@@ -176,7 +177,7 @@ class World {
   template <contact::DampingMass Rule>
   void prepare_contacts();
   /// Forces and torques of every contact, the loop instantiated for one law.
-  template <class Law, bool Energy>
+  template <class Law>
   void evaluate_contacts_with(const Law& law);
   /// Carries the energy records over from contacts_ to next_contacts_ and closes those of ended contacts.
   void carry_energy();

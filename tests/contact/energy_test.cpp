@@ -29,6 +29,7 @@ integrate::World eccentric_clumps(double fraction_of_rayleigh, Vec3 gravity, con
   config.gravity = gravity;
   config.contact = options;
   config.clump_integrator = integrator;
+  config.track_energy = true;
   integrate::World world(config, {kMaize}, pairs, {shape});
   world.add_body(0, 0, Vec3(-0.0075, 0.0, 0.0025), Vec3(0.6, 0, -0.2), Quat(Eigen::AngleAxisd(0.4, Vec3::UnitY())),
                  Vec3(5, -30, 12), 0);
@@ -100,7 +101,7 @@ TEST(EnergyBudget, TwoClumpCollisionWithFrictionAndRollingFrictionClosesToRoundO
 
 TEST(EnergyBudget, TwoGrainCollisionOver42SphereGrainsWithFastForwardClosesToRoundOff) {
   const auto grain = scene::default_grain();
-  auto world = testing::make_world({kMaize}, {0.45, 0.372, 0.0607}, {*grain}, 9.19e-7);
+  auto world = testing::make_world({kMaize}, {0.45, 0.372, 0.0607}, {*grain}, 9.19e-7, Vec3::Zero(), {}, 1, true, true);
   world.add_body(0, 0, Vec3(-0.006, 0, 0.001), Vec3(0.9, 0, 0), Quat::Identity(), Vec3(3, -5, 8), 0);
   world.add_body(0, 0, Vec3(0.006, 0, -0.001), Vec3(-0.9, 0.1, 0), Quat(Eigen::AngleAxisd(1.1, Vec3::UnitY())),
                  Vec3(-2, 7, 1), 1);

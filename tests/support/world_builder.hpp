@@ -44,7 +44,7 @@ inline body::Shape clump_shape(const std::vector<Vec3>& centers, const std::vect
 inline integrate::World make_world(const std::vector<body::Material>& materials, const body::Interaction& interaction,
                                    std::vector<body::Shape> shapes, double dt, Vec3 gravity = Vec3::Zero(),
                                    contact::ContactOptions options = {}, int threads = 1, bool fast_forward = true,
-                                   bool track_energy = true) {
+                                   bool track_energy = false) {
   body::PairTable pairs(materials.size());
   for (std::size_t a = 0; a < materials.size(); ++a)
     for (std::size_t b = a; b < materials.size(); ++b)
