@@ -7,8 +7,6 @@
 #include "integrate/invariants.hpp"
 #include "integrate/rotation.hpp"
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -888,44 +886,21 @@ std::uint64_t World::state_hash() const {
   return h.value();
 }
 
-namespace {
-nlohmann::json vec_json(const Vec3& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
-Vec3 json_vec(const nlohmann::json& j) { return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()}; }
-}  // namespace
-
-nlohmann::json World::checkpoint() const {
-  nlohmann::json j;
-  j["format"] = "cordem-checkpoint-1";
-  j["time"] = time_;
-  j["steps"] = steps_;
-  j["time_offset"] = time_offset_;
-  j["step_offset"] = step_offset_;
-  j["time_step"] = config_.time_step;
-  auto& bodies = j["bodies"] = nlohmann::json::array();
-  for (std::size_t b = 0; b < bodies_.size(); ++b) {
-    const Quat& q = bodies_.orientation[b];
-    const auto& p = bodies_.rotor_momentum[b];
-    bodies.push_back({{"id", bodies_.user_id[b]},
-                      {"position", vec_json(bodies_.position[b])},
-                      {"velocity", vec_json(bodies_.velocity[b])},
-                      {"orientation", {q.w(), q.x(), q.y(), q.z()}},
-                      {"angular_velocity", vec_json(bodies_.angular_velocity[b])},
-                      {"rotor_momentum", {p[0], p[1], p[2], p[3]}},
-                      {"force", vec_json(bodies_.force[b])},
-                      {"torque", vec_json(bodies_.torque[b])}});
-  }
-  auto& contacts = j["contacts"] = nlohmann::json::array();
-  for (const Contact& c : contacts_)
-    contacts.push_back({{"a", c.sphere_a}, {"b", c.sphere_b}, {"wall", c.wall},
-                        {"history", vec_json(c.tangential_overlap)}, {"normal", vec_json(c.normal)},
-                        {"overlap", c.overlap}, {"point", vec_json(c.point)},
-                        {"fn_elastic", c.normal_elastic}, {"fn_damping", c.normal_damping},
-                        {"stiffness_n", c.normal_stiffness}, {"damping_coefficient_n", c.normal_damping_coefficient},
-                        {"damping_mass", c.damping_mass},
-                        {"ft", vec_json(c.tangential)}, {"vrel", vec_json(c.relative_velocity)},
-                        {"torque_a", vec_json(c.torque_a)}, {"torque_b", vec_json(c.torque_b)},
-                        {"sliding", c.sliding}});
-  return j;
+io::Checkpoint World::checkpoint() const {
+  io::Checkpoint c;
+  c.time = time_;
+  c.steps = steps_;
+  c.time_offset = time_offset_;
+  c.step_offset = step_offset_;
+  c.time_step = config_.time_step;
+  for (std::size_t b = 0; b < bodies_.size(); ++b)
+    c.bodies.push_back({bodies_.user_id[b], bodies_.position[b], bodies_.velocity[b], bodies_.orientation[b],
+                        bodies_.angular_velocity[b], bodies_.rotor_momentum[b], bodies_.force[b], bodies_.torque[b]});
+  for (const Contact& k : contacts_)
+    c.contacts.push_back({k.sphere_a, k.sphere_b, k.wall, k.tangential_overlap, k.normal, k.overlap, k.point,
+                          k.normal_elastic, k.normal_damping, k.normal_stiffness, k.normal_damping_coefficient,
+                          k.damping_mass, k.tangential, k.relative_velocity, k.torque_a, k.torque_b, k.sliding});
+  return c;
 }
 
 void World::restore(const WorldState& s) {
@@ -950,55 +925,48 @@ void World::restore(const WorldState& s) {
   update_spheres();
 }
 
-void World::restore(const nlohmann::json& j) {
-  if (j.value("format", "") != "cordem-checkpoint-1") throw std::invalid_argument("not a cordem checkpoint");
-  const auto& bodies = j.at("bodies");
-  if (bodies.size() != bodies_.size())
-    throw std::invalid_argument("checkpoint has " + std::to_string(bodies.size()) + " bodies, the scene " +
+void World::restore(const io::Checkpoint& j) {
+  if (j.bodies.size() != bodies_.size())
+    throw std::invalid_argument("checkpoint has " + std::to_string(j.bodies.size()) + " bodies, the scene " +
                                 std::to_string(bodies_.size()));
-  if (j.at("time_step").get<double>() != config_.time_step)
-    throw std::invalid_argument("checkpoint time step differs from the scene's");
+  if (j.time_step != config_.time_step) throw std::invalid_argument("checkpoint time step differs from the scene's");
   if (!initialized_) initialize();
-  time_ = j.at("time").get<double>();
-  steps_ = j.at("steps").get<std::uint64_t>();
-  time_offset_ = j.at("time_offset").get<double>();
-  step_offset_ = j.at("step_offset").get<std::uint64_t>();
+  time_ = j.time;
+  steps_ = j.steps;
+  time_offset_ = j.time_offset;
+  step_offset_ = j.step_offset;
   for (std::size_t b = 0; b < bodies_.size(); ++b) {
-    const auto& s = bodies[b];
-    if (s.at("id").get<std::int64_t>() != bodies_.user_id[b])
-      throw std::invalid_argument("checkpoint body " + std::to_string(b) + " has a different id");
-    bodies_.position[b] = json_vec(s.at("position"));
-    bodies_.velocity[b] = json_vec(s.at("velocity"));
-    const auto& q = s.at("orientation");
-    bodies_.orientation[b] = Quat(q.at(0).get<double>(), q.at(1).get<double>(), q.at(2).get<double>(), q.at(3).get<double>());
-    bodies_.angular_velocity[b] = json_vec(s.at("angular_velocity"));
-    const auto& p = s.at("rotor_momentum");
-    bodies_.rotor_momentum[b] = Eigen::Vector4d(p.at(0).get<double>(), p.at(1).get<double>(), p.at(2).get<double>(), p.at(3).get<double>());
-    bodies_.force[b] = json_vec(s.at("force"));
-    bodies_.torque[b] = json_vec(s.at("torque"));
+    const io::CheckpointBody& s = j.bodies[b];
+    if (s.id != bodies_.user_id[b]) throw std::invalid_argument("checkpoint body " + std::to_string(b) + " has a different id");
+    bodies_.position[b] = s.position;
+    bodies_.velocity[b] = s.velocity;
+    bodies_.orientation[b] = s.orientation;
+    bodies_.angular_velocity[b] = s.angular_velocity;
+    bodies_.rotor_momentum[b] = s.rotor_momentum;
+    bodies_.force[b] = s.force;
+    bodies_.torque[b] = s.torque;
   }
   contacts_.clear();
-  for (const auto& s : j.at("contacts")) {
+  for (const io::CheckpointContact& s : j.contacts) {
     Contact c;
-    c.sphere_a = s.at("a").get<std::uint32_t>();
-    c.sphere_b = s.at("b").get<std::uint32_t>();
-    c.wall = s.at("wall").get<std::int32_t>();
+    c.sphere_a = s.a;
+    c.sphere_b = s.b;
+    c.wall = s.wall;
     if (c.sphere_a >= sphere_center_.size()) throw std::invalid_argument("checkpoint contact names an unknown sphere");
-    c.tangential_overlap = json_vec(s.at("history"));
-    c.normal = json_vec(s.at("normal"));
-    c.overlap = s.at("overlap").get<double>();
-    c.point = json_vec(s.at("point"));
-    c.normal_elastic = s.at("fn_elastic").get<double>();
-    c.normal_damping = s.at("fn_damping").get<double>();
-    // Written since the damping rules were named; outputs only, so older checkpoints restore without them.
-    c.normal_stiffness = s.value("stiffness_n", 0.0);
-    c.normal_damping_coefficient = s.value("damping_coefficient_n", 0.0);
-    c.damping_mass = s.value("damping_mass", 0.0);
-    c.tangential = json_vec(s.at("ft"));
-    c.relative_velocity = json_vec(s.at("vrel"));
-    c.torque_a = json_vec(s.at("torque_a"));
-    c.torque_b = json_vec(s.at("torque_b"));
-    c.sliding = s.at("sliding").get<bool>();
+    c.tangential_overlap = s.history;
+    c.normal = s.normal;
+    c.overlap = s.overlap;
+    c.point = s.point;
+    c.normal_elastic = s.normal_elastic;
+    c.normal_damping = s.normal_damping;
+    c.normal_stiffness = s.normal_stiffness;
+    c.normal_damping_coefficient = s.normal_damping_coefficient;
+    c.damping_mass = s.damping_mass;
+    c.tangential = s.tangential;
+    c.relative_velocity = s.relative_velocity;
+    c.torque_a = s.torque_a;
+    c.torque_b = s.torque_b;
+    c.sliding = s.sliding;
     contacts_.push_back(c);
   }
   // The checkpoint format keeps no energy terms: a new account starts with the next step.

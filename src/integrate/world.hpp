@@ -13,8 +13,7 @@
 #include "contact/options.hpp"
 #include "contact/wall_contact.hpp"
 #include "core/types.hpp"
-
-#include <nlohmann/json_fwd.hpp>
+#include "io/checkpoint.hpp"
 
 #include <cstdint>
 #include <memory>
@@ -156,10 +155,11 @@ class World {
 
   /// Bitwise hash of time, body state and contact histories (determinism tests).
   std::uint64_t state_hash() const;
-  /// Full state (bodies, contact histories and last forces) for an exact restart.
-  nlohmann::json checkpoint() const;
-  /// Restores a checkpoint written by checkpoint() for the same scene; throws std::invalid_argument on mismatch.
-  void restore(const nlohmann::json& state);
+  /// Full state (bodies, contact histories and last forces) for an exact restart; io::checkpoint_json writes it.
+  io::Checkpoint checkpoint() const;
+  /// Restores a checkpoint taken by checkpoint() for the same scene (io::parse_checkpoint reads one); throws
+  /// std::invalid_argument on mismatch.
+  void restore(const io::Checkpoint& state);
 
  private:
   void update_spheres();

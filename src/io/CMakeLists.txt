@@ -2,5 +2,5 @@
 cordem_module(io
   SOURCES csv.cpp
   stl.cpp vtk.cpp template_csv.cpp
-  cordem_export.cpp liggghts_dump.cpp edem_csv.cpp parameters.cpp dem_inputs.cpp
+  checkpoint.cpp cordem_export.cpp liggghts_dump.cpp edem_csv.cpp parameters.cpp dem_inputs.cpp
   DEPS cordem_core cordem_geometry cordem_body nlohmann_json::nlohmann_json tomlplusplus::tomlplusplus)

@@ -4,6 +4,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/version.hpp"
+#include "io/checkpoint.hpp"
 #include "io/csv.hpp"
 #include "io/vtk.hpp"
 
@@ -212,7 +213,7 @@ double Recorder::next_event_time() const {
 }
 
 void Recorder::write_checkpoint(const integrate::World& world, const std::filesystem::path& path) const {
-  nlohmann::json j = world.checkpoint();
+  nlohmann::json j = io::checkpoint_json(world.checkpoint());
   j["sampling"] = clock_.state();
   write_file_atomic(path, j.dump());
 }

@@ -4,6 +4,7 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "geometry/clump_template.hpp"
+#include "io/checkpoint.hpp"
 #include "io/stl.hpp"
 #include "io/template_csv.hpp"
 #include "scene/scene.hpp"
@@ -571,7 +572,7 @@ Scene load_scene_text(const std::string& text, const std::filesystem::path& sour
     nlohmann::json j;
     try {
       j = nlohmann::json::parse(text_cp);
-      scene.world->restore(j);
+      scene.world->restore(io::parse_checkpoint(j));
       if (j.contains("sampling")) scene.initial_sampling = j.at("sampling");
     } catch (const nlohmann::json::exception& e) {
       throw InputError(scene.initial_checkpoint->string(), 0, "", fmt::format("not a valid checkpoint: {}", e.what()));

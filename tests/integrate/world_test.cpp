@@ -154,23 +154,23 @@ TEST(World, CheckpointRoundTripThroughJsonTextContinuesBitIdentically) {
   bool history = false;
   for (const auto& c : original.contacts()) history = history || !c.tangential_overlap.isZero(0.0);
   ASSERT_TRUE(history) << "no tangential history to carry over";
-  const std::string text = original.checkpoint().dump();
+  const std::string text = io::checkpoint_json(original.checkpoint()).dump();
   const std::uint64_t at_checkpoint = original.state_hash();
   for (int s = 0; s < 3000; ++s) original.step();
 
   auto restored = rolling_pile();
-  restored.restore(nlohmann::json::parse(text));
+  restored.restore(io::parse_checkpoint(nlohmann::json::parse(text)));
   EXPECT_EQ(restored.state_hash(), at_checkpoint);
-  EXPECT_EQ(restored.checkpoint().dump(), text);
+  EXPECT_EQ(io::checkpoint_json(restored.checkpoint()).dump(), text);
   for (int s = 0; s < 3000; ++s) restored.step();
   EXPECT_EQ(restored.steps(), original.steps());
   EXPECT_EQ(restored.state_hash(), original.state_hash());
-  EXPECT_EQ(restored.checkpoint().dump(), original.checkpoint().dump());
+  EXPECT_EQ(io::checkpoint_json(restored.checkpoint()).dump(), io::checkpoint_json(original.checkpoint()).dump());
 
   // A checkpoint of another scene is refused, not half-applied.
   auto other = one_sphere_world(false);
   other.add_body(0, 0, Vec3::Zero(), Vec3::Zero(), Quat::Identity(), Vec3::Zero(), 1);
-  EXPECT_THROW(other.restore(nlohmann::json::parse(text)), std::invalid_argument);
+  EXPECT_THROW(other.restore(io::parse_checkpoint(nlohmann::json::parse(text))), std::invalid_argument);
 }
 
 }  // namespace
