@@ -20,13 +20,14 @@ struct BulkRun {
   std::uint64_t initial_hash = 0;
   std::size_t max_contacts = 0;
   std::size_t max_wall_contacts = 0;
+  integrate::EnergyBudget energy, energy_at_start;  // with track_energy
 };
 
 // A slightly overlapping lattice of spheres with random velocities in a box of five planes, and dumbbell clumps
 // dropped on top: from the first step there are thousands of contacts, so the contact loop runs in parallel
 // (it does so above 256 contacts).
 BulkRun run_bulk(int threads, int steps, bool nudge_one_velocity = false,
-               contact::DampingMass damping = contact::DampingMass::edem) {
+               contact::DampingMass damping = contact::DampingMass::edem, bool track_energy = false) {
   const auto m = testing::make_material(5e7, 0.3, 1200);
   const auto wall = testing::make_material(2e9, 0.3, 7800, "steel");
   const std::vector<Vec3> dumbbell = {Vec3(-0.6 * kRadius, 0, 0), Vec3(0.6 * kRadius, 0, 0)};
@@ -34,7 +35,8 @@ BulkRun run_bulk(int threads, int steps, bool nudge_one_velocity = false,
   options.damping_mass = damping;
   auto world = testing::make_world({m, wall}, {0.5, 0.4, 0.01},
                                    {testing::sphere_shape(kRadius), testing::clump_shape(dumbbell, {kRadius, kRadius})},
-                                   0.1 * body::rayleigh_time_step(kRadius, m), Vec3(0, 0, -9.81), options, threads);
+                                   0.1 * body::rayleigh_time_step(kRadius, m), Vec3(0, 0, -9.81), options, threads,
+                                   true, track_energy);
   constexpr int nx = 16, ny = 16, nz = 12;
   const double spacing = 1.99 * kRadius;
   const double side = nx * spacing;
@@ -74,6 +76,7 @@ BulkRun run_bulk(int threads, int steps, bool nudge_one_velocity = false,
 
   BulkRun run;
   run.initial_hash = world.state_hash();
+  if (track_energy) run.energy_at_start = world.energy_budget();
   for (int s = 0; s < steps; ++s) {
     world.step();
     const auto wall_contacts = static_cast<std::size_t>(
@@ -82,6 +85,7 @@ BulkRun run_bulk(int threads, int steps, bool nudge_one_velocity = false,
     run.max_wall_contacts = std::max(run.max_wall_contacts, wall_contacts);
   }
   run.hash = world.state_hash();
+  if (track_energy) run.energy = world.energy_budget();
   return run;
 }
 
@@ -106,6 +110,25 @@ TEST(Determinism, SharedContactPointDampingIsTheSameForOneTwoAndFourThreads) {
   ASSERT_GT(one.max_contacts, 4u * 256u) << "too few contacts for the parallel contact loop";
   EXPECT_NE(one.hash, run_bulk(1, kSteps).hash) << "the rule should change the run";
   for (const int threads : {2, 4}) EXPECT_EQ(run_bulk(threads, kSteps, false, shared).hash, one.hash) << threads << " threads";
+}
+
+TEST(Determinism, EnergyAccountIsTheSameForOneTwoAndFourThreadsAndChangesNothing) {
+  // The account is advanced in the parallel contact loop (each contact its own record) and summed serially.
+  constexpr int kSteps = 60;
+  const BulkRun plain = run_bulk(1, kSteps);
+  const BulkRun one = run_bulk(1, kSteps, false, contact::DampingMass::edem, true);
+  EXPECT_EQ(one.hash, plain.hash) << "keeping the account must not change the run";
+  ASSERT_GT(one.energy.contacts.dissipated(), 0.0);
+  // Thousands of sphere-sphere and sphere-wall contacts starting, ending and sliding: the budget still closes
+  // to round-off (docs/energy.md).
+  EXPECT_NEAR(one.energy.total(), one.energy_at_start.total(), 1e-9 * one.energy_at_start.kinetic);
+  for (const int threads : {2, 4}) {
+    const BulkRun many = run_bulk(threads, kSteps, false, contact::DampingMass::edem, true);
+    EXPECT_EQ(many.hash, one.hash) << threads << " threads";
+    EXPECT_EQ(many.energy.total(), one.energy.total()) << threads << " threads";
+    EXPECT_EQ(many.energy.contacts.dissipated(), one.energy.contacts.dissipated()) << threads << " threads";
+    EXPECT_EQ(many.energy.contacts.elastic(), one.energy.contacts.elastic()) << threads << " threads";
+  }
 }
 
 TEST(Determinism, StateHashSeesALastBitChangeInOneVelocity) {
