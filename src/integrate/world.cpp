@@ -7,14 +7,14 @@
 #include "integrate/invariants.hpp"
 #include "integrate/rotation.hpp"
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <span>
 #include <stdexcept>
 #include <tuple>
+#include <type_traits>
+#include <variant>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -36,12 +36,25 @@ void parallel_for(int threads, std::size_t n, std::size_t serial_below, F&& f) {
   }
 }
 constexpr std::size_t kParallelContacts = 256;
+
+// Rotational kinetic energy sum_k L_k^2 / (2 I_k) of a NO_SQUISH rotor (q, p).
+double rotor_energy(const Quat4& q, const Quat4& p, const Vec3& inertia) {
+  const Vec3 l = no_squish_body_momentum(q, p);
+  double k = 0;
+  for (int i = 0; i < 3; ++i)
+    if (inertia[i] > 0.0) k += 0.5 * l[i] * l[i] / inertia[i];
+  return k;
+}
 constexpr std::size_t kParallelBodies = 1024;
 }  // namespace
 
 World::World(WorldConfig config, std::vector<body::Material> materials, body::PairTable pairs,
              std::vector<body::Shape> shapes)
-    : config_(std::move(config)), materials_(std::move(materials)), pairs_(std::move(pairs)), shapes_(std::move(shapes)) {}
+    : config_(std::move(config)),
+      law_(contact::make_law(config_.contact)),
+      materials_(std::move(materials)),
+      pairs_(std::move(pairs)),
+      shapes_(std::move(shapes)) {}
 
 std::size_t World::add_body(body::TemplateId shape, body::MaterialId material, const Vec3& position,
                             const Vec3& velocity, const Quat& orientation, const Vec3& angular_velocity,
@@ -58,6 +71,7 @@ std::size_t World::add_body(body::TemplateId shape, body::MaterialId material, c
     sphere_radius_.push_back(s.radius[k]);
     sphere_body_.push_back(static_cast<std::uint32_t>(i));
   }
+  rotation_error_.push_back(0.0);
   return i;
 }
 
@@ -84,6 +98,8 @@ void World::initialize() {
       wall_grids_[w] = std::make_unique<contact::TriangleGrid>(*mesh->mesh, std::max(cell_size_, 1e-9));
   update_spheres();
   compute_forces();
+  if (config_.track_energy) account_energy(true);
+  energy_primed_ = config_.track_energy;
   initialized_ = true;
 }
 
@@ -274,8 +290,29 @@ void World::merge_contacts() {
     }
     set_wall_hit(c, k);
   }
+  if (config_.track_energy) carry_energy();
   contacts_.swap(next_contacts_);
   contact_keys_.swap(keys_);
+}
+
+void World::carry_energy() {
+  const auto key = [](const Contact& c) { return std::make_tuple(c.wall, c.sphere_a, c.sphere_b); };
+  energy_.resize(contacts_.size());
+  next_energy_.assign(next_contacts_.size(), contact::ContactEnergy{});
+  // A contact that ended did the first half of the step's work with its last force and the second with none;
+  // its stored energy left without work (it is in the residual). Serial, in key order: deterministic.
+  const auto close = [&](std::size_t k) {
+    contact::EnergyAccount a = energy_[k].account;
+    contact::advance(a, energy_[k].power, contact::ContactPower{}, 0.0, 0.0, 0.0, config_.time_step);
+    ended_energy_ += a;
+  };
+  std::size_t old = 0;
+  for (std::size_t k = 0; k < next_contacts_.size(); ++k) {
+    while (old < contacts_.size() && key(contacts_[old]) < key(next_contacts_[k])) close(old++);
+    if (old < contacts_.size() && key(contacts_[old]) == key(next_contacts_[k])) next_energy_[k] = energy_[old++];
+  }
+  while (old < contacts_.size()) close(old++);
+  energy_.swap(next_energy_);
 }
 
 void World::contact_geometry(Contact& c) const {
@@ -292,36 +329,46 @@ void World::contact_geometry(Contact& c) const {
   c.point = xa - (ra - 0.5 * c.overlap) * c.normal;
 }
 
+template <contact::DampingMass Rule>
 double World::damping_mass(const Contact& c) const {
-  const contact::DampingMass rule = config_.contact.damping_mass;
   const std::uint32_t ba = sphere_body_[c.sphere_a];
-  if (rule == contact::DampingMass::contact_point || rule == contact::DampingMass::contact_point_shared) {
+  if constexpr (Rule == contact::DampingMass::contact_point || Rule == contact::DampingMass::contact_point_shared) {
     // 1/m = sum over both bodies of 1/M + (r x n)^T I^-1 (r x n); a wall or fixed body adds nothing.
     double inverse = bodies_.inverse_mass_at(ba, c.point, c.normal);
     if (!c.is_wall()) inverse += bodies_.inverse_mass_at(sphere_body_[c.sphere_b], c.point, c.normal);
     return inverse > 0.0 ? 1.0 / inverse : std::numeric_limits<double>::infinity();
-  }
-  // The other rules give each side a mass and combine them as m1 m2 / (m1 + m2).
-  const auto side = [&](std::uint32_t body, std::uint32_t sphere) {
-    if (bodies_.fixed[body]) return std::numeric_limits<double>::infinity();
-    const double r = sphere_radius_[sphere];
-    switch (rule) {
-      case contact::DampingMass::element:
+  } else {
+    // The other rules give each side a mass and combine them as m1 m2 / (m1 + m2).
+    const auto side = [&](std::uint32_t body, std::uint32_t sphere) {
+      if (bodies_.fixed[body]) return std::numeric_limits<double>::infinity();
+      const double r = sphere_radius_[sphere];
+      if constexpr (Rule == contact::DampingMass::element) {
         return materials_[bodies_.material[body]].density * (4.0 / 3.0) * kPi * r * r * r;
-      case contact::DampingMass::sphere_share: {
+      } else if constexpr (Rule == contact::DampingMass::sphere_share) {
         // Per-sphere share of the body mass (V14 alternative), by sphere volume.
         const body::Shape& s = shapes_[bodies_.shape[body]];
         double total = 0;
         for (double q : s.radius) total += q * q * q;
         return bodies_.mass[body] * r * r * r / total;
+      } else {
+        return bodies_.mass[body];
       }
-      default: return bodies_.mass[body];
-    }
-  };
-  const double ma = side(ba, c.sphere_a);
-  if (c.is_wall()) return ma;
-  const double mb = side(sphere_body_[c.sphere_b], c.sphere_b);
-  return std::isinf(ma) ? mb : (std::isinf(mb) ? ma : ma * mb / (ma + mb));
+    };
+    const double ma = side(ba, c.sphere_a);
+    if (c.is_wall()) return ma;
+    const double mb = side(sphere_body_[c.sphere_b], c.sphere_b);
+    return std::isinf(ma) ? mb : (std::isinf(mb) ? ma : ma * mb / (ma + mb));
+  }
+}
+
+template <contact::DampingMass Rule>
+void World::prepare_contacts() {
+  // Entering an OpenMP region costs more than a few dozen contacts: small scenes (the collision test) stay serial.
+  parallel_for(config_.threads, contacts_.size(), kParallelContacts, [&](std::size_t k) {
+    Contact& c = contacts_[k];
+    contact_geometry(c);
+    c.damping_mass = damping_mass<Rule>(c);
+  });
 }
 
 void World::share_damping_mass() {
@@ -363,24 +410,26 @@ void World::share_damping_mass() {
 }
 
 void World::evaluate_contacts() {
-  const contact::ContactOptions& opt = config_.contact;
-  const double dt = config_.time_step;
-  const std::size_t n = contacts_.size();
-  // Entering an OpenMP region costs more than a few dozen contacts: small scenes (the collision test) stay serial.
-  // The shared damping mass needs every contact's geometry first; otherwise each contact is taken through
-  // geometry, law and force reduction in one visit, while its cache lines are at hand.
-  const bool shared = opt.damping_mass == contact::DampingMass::contact_point_shared;
-  const auto prepare = [&](Contact& c) {
-    contact_geometry(c);
-    c.damping_mass = damping_mass(c);
-  };
-  if (shared) {
-    parallel_for(config_.threads, n, kParallelContacts, [&](std::size_t k) { prepare(contacts_[k]); });
-    share_damping_mass();
+  switch (config_.contact.damping_mass) {
+    case contact::DampingMass::edem: prepare_contacts<contact::DampingMass::edem>(); break;
+    case contact::DampingMass::contact_point: prepare_contacts<contact::DampingMass::contact_point>(); break;
+    case contact::DampingMass::contact_point_shared:
+      prepare_contacts<contact::DampingMass::contact_point_shared>();
+      share_damping_mass();
+      break;
+    case contact::DampingMass::element: prepare_contacts<contact::DampingMass::element>(); break;
+    case contact::DampingMass::sphere_share: prepare_contacts<contact::DampingMass::sphere_share>(); break;
   }
+  std::visit([&](const auto& law) { evaluate_contacts_with(law); }, law_);
+}
+
+template <class Law>
+void World::evaluate_contacts_with(const Law& law) {
+  const double dt = config_.time_step;
+  const bool energy = config_.track_energy;
+  const std::size_t n = contacts_.size();
   const auto evaluate = [&](std::size_t k) {
     Contact& c = contacts_[k];
-    if (!shared) prepare(c);
     const std::uint32_t ia = c.sphere_a;
     const std::uint32_t ba = sphere_body_[ia];
     const double ra = sphere_radius_[ia];
@@ -403,7 +452,7 @@ void World::evaluate_contacts() {
     c.relative_velocity = va - vb;
     const body::PairParams& pp = pairs_.get(bodies_.material[ba], mat_b);
     const contact::HertzMindlinInput in{c.normal, c.overlap, c.relative_velocity, radius_eff, c.damping_mass};
-    const contact::HertzMindlinResult r = contact::hertz_mindlin(pp, in, c.tangential_overlap, dt, opt);
+    const contact::HertzMindlinResult r = law.evaluate(pp, in, c.tangential_overlap, dt);
     c.normal_elastic = r.normal_elastic;
     c.normal_damping = r.normal_damping;
     c.normal_stiffness = r.normal_stiffness;
@@ -412,36 +461,30 @@ void World::evaluate_contacts() {
     c.sliding = r.sliding;
     const Vec3 f = c.force_on_a();
     c.torque_a = arm_a.cross(f);
-    c.torque_b = c.is_wall() ? Vec3::Zero() : Vec3((c.point - bodies_.position[bb]).cross(-f));
-
-    const double rolling_force = opt.rolling_force == contact::RollingForce::total ? r.normal_total() : r.normal_elastic;
-    switch (opt.rolling) {
-      case contact::RollingModel::none: break;
-      case contact::RollingModel::edem_cdt: {
-        const bool by_radius = opt.rolling_lever == contact::RollingLever::sphere_radius;
-        c.torque_a += contact::edem_rolling_torque(pp.rolling_friction, rolling_force, by_radius ? ra : arm_a.norm(),
-                                                   bodies_.angular_velocity[ba], c.normal, opt.rolling_tangent_projection);
-        if (!c.is_wall()) {
-          const double lever_b = by_radius ? rb : (c.point - bodies_.position[bb]).norm();
-          c.torque_b += contact::edem_rolling_torque(pp.rolling_friction, rolling_force, lever_b,
-                                                     bodies_.angular_velocity[bb], c.normal,
-                                                     opt.rolling_tangent_projection);
-        }
-        break;
-      }
-      case contact::RollingModel::liggghts_cdt: {
-        // spec §3.5: relative omega, effective radius, equal and opposite; walls use the particle's own omega.
-        const Vec3 w_rel = c.is_wall() ? bodies_.angular_velocity[ba]
-                                       : Vec3(bodies_.angular_velocity[ba] - bodies_.angular_velocity[bb]);
-        const Vec3 tau = -contact::edem_rolling_torque(pp.rolling_friction, rolling_force, radius_eff, w_rel, c.normal,
-                                                       opt.rolling_tangent_projection);
-        c.torque_a -= tau;
-        if (!c.is_wall()) c.torque_b += tau;
-        break;
-      }
+    const Vec3 arm_b = c.is_wall() ? Vec3::Zero() : Vec3(c.point - bodies_.position[bb]);
+    c.torque_b = c.is_wall() ? Vec3::Zero() : Vec3(arm_b.cross(-f));
+    if constexpr (!std::is_same_v<typename Law::rolling_type, contact::NoRolling>) {
+      const contact::RollingInput rolling{c.normal,
+                                          bodies_.angular_velocity[ba],
+                                          c.is_wall() ? Vec3::Zero() : bodies_.angular_velocity[bb],
+                                          arm_a,
+                                          arm_b,
+                                          ra,
+                                          rb,
+                                          radius_eff,
+                                          c.is_wall()};
+      const contact::RollingTorques t = law.rolling_torques(pp, r, rolling);
+      c.torque_a += t.a;
+      if (!c.is_wall()) c.torque_b += t.b;
+      if (energy) energy_[k].rolling_a = t.a, energy_[k].rolling_b = t.b;
+    }
+    if (energy) {
+      energy_[k].tangential_stiffness = r.tangential_stiffness;
+      energy_[k].sliding_dissipation = r.sliding_dissipation;
     }
   };
-  // Sequential reduction in contact order: bit-identical whatever the thread count.
+  // Sequential reduction in contact order: bit-identical whatever the thread count. Serially each contact is
+  // reduced right after its law, while its cache lines are at hand.
   const auto reduce = [&](const Contact& c) {
     const std::uint32_t ba = sphere_body_[c.sphere_a];
     const Vec3 f = c.force_on_a();
@@ -462,6 +505,56 @@ void World::evaluate_contacts() {
       reduce(contacts_[k]);
     }
   }
+}
+
+void World::account_energy(bool start) {
+  const double dt = config_.time_step;
+  parallel_for(config_.threads, contacts_.size(), kParallelContacts, [&](std::size_t k) {
+    const Contact& c = contacts_[k];
+    contact::ContactEnergy& e = energy_[k];
+    const std::uint32_t ba = sphere_body_[c.sphere_a];
+    const Vec3& wa = bodies_.angular_velocity[ba];
+    Vec3 v = bodies_.velocity[ba] + wa.cross(c.point - bodies_.position[ba]);
+    Vec3 wb = Vec3::Zero();
+    if (!c.is_wall()) {
+      const std::uint32_t bb = sphere_body_[c.sphere_b];
+      wb = bodies_.angular_velocity[bb];
+      v -= bodies_.velocity[bb] + wb.cross(c.point - bodies_.position[bb]);
+    }
+    const contact::ContactForces f{c.normal,  c.normal_elastic, c.normal_damping,
+                                   c.tangential, Vec3(-e.tangential_stiffness * c.tangential_overlap),
+                                   c.sliding, e.rolling_a, e.rolling_b};
+    const contact::ContactPower now = contact::contact_power(f, v, wa, wb);
+    const double normal_energy = 0.4 * c.normal_elastic * c.overlap;  // (2/5) F_n^el delta
+    const double tangential_energy = 0.5 * e.tangential_stiffness * c.tangential_overlap.squaredNorm();
+    if (start) {
+      e.account.normal_elastic = normal_energy;
+      e.account.tangential_elastic = tangential_energy;
+    } else {
+      contact::advance(e.account, e.power, now, normal_energy, tangential_energy, e.sliding_dissipation, dt);
+    }
+    e.power = now;
+  });
+}
+
+EnergyBudget World::energy_budget() const {
+  EnergyBudget e;
+  const double dt = config_.time_step;
+  for (std::size_t b = 0; b < bodies_.size(); ++b) {
+    if (bodies_.fixed[b]) continue;
+    e.kinetic += bodies_.translational_energy(b) + bodies_.rotational_energy(b);
+    e.potential -= bodies_.mass[b] * config_.gravity.dot(bodies_.position[b]);
+    const Vec3 contact_force = bodies_.force[b] - bodies_.mass[b] * config_.gravity;
+    const Vec3 body_torque = bodies_.orientation[b].conjugate() * bodies_.torque[b];
+    double kick = contact_force.squaredNorm() / bodies_.mass[b];
+    for (int k = 0; k < 3; ++k)
+      if (bodies_.principal_inertia[b][k] > 0.0) kick += body_torque[k] * body_torque[k] / bodies_.principal_inertia[b][k];
+    e.verlet += 0.125 * dt * dt * kick;
+    e.rotation_integrator += rotation_error_[b];
+  }
+  e.contacts = ended_energy_;
+  for (const contact::ContactEnergy& c : energy_) e.contacts += c.account;
+  return e;
 }
 
 void World::compute_forces() {
@@ -490,15 +583,22 @@ void World::first_half(std::size_t b) {
     Quat4& p = bodies_.rotor_momentum[b];
     // A zero torque (free flight) would add exactly zero: skipping it keeps the bits and a third of the cost.
     if (!bodies_.torque[b].isZero(0.0)) no_squish_kick(q, p, bodies_.orientation[b].conjugate() * bodies_.torque[b], 0.5 * dt);
+    const bool track = config_.track_energy && track_rotation_;
+    const double before = track ? rotor_energy(q, p, inertia) : 0.0;
     no_squish_free_rotation(q, p, inertia, dt);
     q.normalize();
+    if (track) rotation_error_[b] += rotor_energy(q, p, inertia) - before;
     bodies_.orientation[b] = to_quat(q);
     const Vec3 wb = no_squish_body_momentum(q, p).cwiseQuotient(inertia.cwiseMax(1e-300));
     bodies_.angular_velocity[b] = bodies_.orientation[b] * wb;
   } else {
     Vec3 l = bodies_.angular_momentum(b) + 0.5 * dt * bodies_.torque[b];
+    const bool track = config_.track_energy && track_rotation_;
+    const double before =
+        track ? 0.5 * l.dot(angular_velocity_from_momentum(bodies_.orientation[b], l, inertia)) : 0.0;
     bodies_.orientation[b] = richardson_rotate(bodies_.orientation[b], l, inertia, dt);
     bodies_.angular_velocity[b] = angular_velocity_from_momentum(bodies_.orientation[b], l, inertia);
+    if (track) rotation_error_[b] += 0.5 * l.dot(bodies_.angular_velocity[b]) - before;
   }
 }
 
@@ -534,6 +634,10 @@ void World::step() {
   parallel_for(config_.threads, bodies_.size(), kParallelBodies, [&](std::size_t b) {
     if (!bodies_.fixed[b]) second_half(b);
   });
+  if (config_.track_energy) {
+    account_energy(!energy_primed_);
+    energy_primed_ = true;
+  }
   ++steps_;
   ++steps_taken_;
   // time = steps * dt rather than accumulated sums, so long runs and restarts agree exactly.
@@ -815,6 +919,15 @@ void World::fast_forward(std::uint64_t steps) {
   };
   thread_local std::vector<Rotor> rotors;
   rotors.clear();
+  // Without torques the only change of rotational energy is the rotation integrator's own: measured over the
+  // whole flight instead of per step.
+  const bool track = config_.track_energy;
+  thread_local std::vector<double> rotational_before;
+  if (track) {
+    rotational_before.resize(bodies_.size());
+    for (std::size_t b = 0; b < bodies_.size(); ++b) rotational_before[b] = bodies_.rotational_energy(b);
+    track_rotation_ = false;
+  }
   for (std::size_t b = 0; b < bodies_.size(); ++b) {
     if (bodies_.fixed[b]) continue;
     if (config_.exact_free_flight && exact_flight(b)) continue;
@@ -846,8 +959,15 @@ void World::fast_forward(std::uint64_t steps) {
                         .cwiseQuotient(bodies_.principal_inertia[r.body].cwiseMax(1e-300));
     bodies_.angular_velocity[r.body] = bodies_.orientation[r.body] * wb;
   }
+  if (track) {
+    track_rotation_ = true;
+    for (std::size_t b = 0; b < bodies_.size(); ++b)
+      if (!bodies_.fixed[b] && shapes_[bodies_.shape[b]].radius.size() > 1)
+        rotation_error_[b] += bodies_.rotational_energy(b) - rotational_before[b];
+  }
   update_spheres();
   compute_forces();
+  if (track) account_energy(!energy_primed_);
   steps_ += steps;
   ++steps_taken_;
   time_ = time_offset_ + static_cast<double>(steps_ - step_offset_) * config_.time_step;
@@ -873,44 +993,21 @@ std::uint64_t World::state_hash() const {
   return h.value();
 }
 
-namespace {
-nlohmann::json vec_json(const Vec3& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
-Vec3 json_vec(const nlohmann::json& j) { return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()}; }
-}  // namespace
-
-nlohmann::json World::checkpoint() const {
-  nlohmann::json j;
-  j["format"] = "cordem-checkpoint-1";
-  j["time"] = time_;
-  j["steps"] = steps_;
-  j["time_offset"] = time_offset_;
-  j["step_offset"] = step_offset_;
-  j["time_step"] = config_.time_step;
-  auto& bodies = j["bodies"] = nlohmann::json::array();
-  for (std::size_t b = 0; b < bodies_.size(); ++b) {
-    const Quat& q = bodies_.orientation[b];
-    const auto& p = bodies_.rotor_momentum[b];
-    bodies.push_back({{"id", bodies_.user_id[b]},
-                      {"position", vec_json(bodies_.position[b])},
-                      {"velocity", vec_json(bodies_.velocity[b])},
-                      {"orientation", {q.w(), q.x(), q.y(), q.z()}},
-                      {"angular_velocity", vec_json(bodies_.angular_velocity[b])},
-                      {"rotor_momentum", {p[0], p[1], p[2], p[3]}},
-                      {"force", vec_json(bodies_.force[b])},
-                      {"torque", vec_json(bodies_.torque[b])}});
-  }
-  auto& contacts = j["contacts"] = nlohmann::json::array();
-  for (const Contact& c : contacts_)
-    contacts.push_back({{"a", c.sphere_a}, {"b", c.sphere_b}, {"wall", c.wall},
-                        {"history", vec_json(c.tangential_overlap)}, {"normal", vec_json(c.normal)},
-                        {"overlap", c.overlap}, {"point", vec_json(c.point)},
-                        {"fn_elastic", c.normal_elastic}, {"fn_damping", c.normal_damping},
-                        {"stiffness_n", c.normal_stiffness}, {"damping_coefficient_n", c.normal_damping_coefficient},
-                        {"damping_mass", c.damping_mass},
-                        {"ft", vec_json(c.tangential)}, {"vrel", vec_json(c.relative_velocity)},
-                        {"torque_a", vec_json(c.torque_a)}, {"torque_b", vec_json(c.torque_b)},
-                        {"sliding", c.sliding}});
-  return j;
+io::Checkpoint World::checkpoint() const {
+  io::Checkpoint c;
+  c.time = time_;
+  c.steps = steps_;
+  c.time_offset = time_offset_;
+  c.step_offset = step_offset_;
+  c.time_step = config_.time_step;
+  for (std::size_t b = 0; b < bodies_.size(); ++b)
+    c.bodies.push_back({bodies_.user_id[b], bodies_.position[b], bodies_.velocity[b], bodies_.orientation[b],
+                        bodies_.angular_velocity[b], bodies_.rotor_momentum[b], bodies_.force[b], bodies_.torque[b]});
+  for (const Contact& k : contacts_)
+    c.contacts.push_back({k.sphere_a, k.sphere_b, k.wall, k.tangential_overlap, k.normal, k.overlap, k.point,
+                          k.normal_elastic, k.normal_damping, k.normal_stiffness, k.normal_damping_coefficient,
+                          k.damping_mass, k.tangential, k.relative_velocity, k.torque_a, k.torque_b, k.sliding});
+  return c;
 }
 
 void World::restore(const WorldState& s) {
@@ -923,61 +1020,69 @@ void World::restore(const WorldState& s) {
   time_offset_ = s.time_offset;
   steps_ = s.steps;
   step_offset_ = s.step_offset;
+  energy_primed_ = config_.track_energy && s.contact_energy.size() == contacts_.size();
+  if (energy_primed_) {
+    energy_ = s.contact_energy;
+    ended_energy_ = s.ended_energy;
+    rotation_error_ = s.rotation_error;
+  } else {
+    energy_.assign(config_.track_energy ? contacts_.size() : 0, contact::ContactEnergy{});
+    ended_energy_ = {};
+    rotation_error_.assign(bodies_.size(), 0.0);
+  }
   update_spheres();
 }
 
-void World::restore(const nlohmann::json& j) {
-  if (j.value("format", "") != "cordem-checkpoint-1") throw std::invalid_argument("not a cordem checkpoint");
-  const auto& bodies = j.at("bodies");
-  if (bodies.size() != bodies_.size())
-    throw std::invalid_argument("checkpoint has " + std::to_string(bodies.size()) + " bodies, the scene " +
+void World::restore(const io::Checkpoint& j) {
+  if (j.bodies.size() != bodies_.size())
+    throw std::invalid_argument("checkpoint has " + std::to_string(j.bodies.size()) + " bodies, the scene " +
                                 std::to_string(bodies_.size()));
-  if (j.at("time_step").get<double>() != config_.time_step)
-    throw std::invalid_argument("checkpoint time step differs from the scene's");
+  if (j.time_step != config_.time_step) throw std::invalid_argument("checkpoint time step differs from the scene's");
   if (!initialized_) initialize();
-  time_ = j.at("time").get<double>();
-  steps_ = j.at("steps").get<std::uint64_t>();
-  time_offset_ = j.at("time_offset").get<double>();
-  step_offset_ = j.at("step_offset").get<std::uint64_t>();
+  time_ = j.time;
+  steps_ = j.steps;
+  time_offset_ = j.time_offset;
+  step_offset_ = j.step_offset;
   for (std::size_t b = 0; b < bodies_.size(); ++b) {
-    const auto& s = bodies[b];
-    if (s.at("id").get<std::int64_t>() != bodies_.user_id[b])
-      throw std::invalid_argument("checkpoint body " + std::to_string(b) + " has a different id");
-    bodies_.position[b] = json_vec(s.at("position"));
-    bodies_.velocity[b] = json_vec(s.at("velocity"));
-    const auto& q = s.at("orientation");
-    bodies_.orientation[b] = Quat(q.at(0).get<double>(), q.at(1).get<double>(), q.at(2).get<double>(), q.at(3).get<double>());
-    bodies_.angular_velocity[b] = json_vec(s.at("angular_velocity"));
-    const auto& p = s.at("rotor_momentum");
-    bodies_.rotor_momentum[b] = Eigen::Vector4d(p.at(0).get<double>(), p.at(1).get<double>(), p.at(2).get<double>(), p.at(3).get<double>());
-    bodies_.force[b] = json_vec(s.at("force"));
-    bodies_.torque[b] = json_vec(s.at("torque"));
+    const io::CheckpointBody& s = j.bodies[b];
+    if (s.id != bodies_.user_id[b]) throw std::invalid_argument("checkpoint body " + std::to_string(b) + " has a different id");
+    bodies_.position[b] = s.position;
+    bodies_.velocity[b] = s.velocity;
+    bodies_.orientation[b] = s.orientation;
+    bodies_.angular_velocity[b] = s.angular_velocity;
+    bodies_.rotor_momentum[b] = s.rotor_momentum;
+    bodies_.force[b] = s.force;
+    bodies_.torque[b] = s.torque;
   }
   contacts_.clear();
   contact_keys_.clear();
-  for (const auto& s : j.at("contacts")) {
+  for (const io::CheckpointContact& s : j.contacts) {
     Contact c;
-    c.sphere_a = s.at("a").get<std::uint32_t>();
-    c.sphere_b = s.at("b").get<std::uint32_t>();
-    c.wall = s.at("wall").get<std::int32_t>();
+    c.sphere_a = s.a;
+    c.sphere_b = s.b;
+    c.wall = s.wall;
     if (c.sphere_a >= sphere_center_.size()) throw std::invalid_argument("checkpoint contact names an unknown sphere");
-    c.tangential_overlap = json_vec(s.at("history"));
-    c.normal = json_vec(s.at("normal"));
-    c.overlap = s.at("overlap").get<double>();
-    c.point = json_vec(s.at("point"));
-    c.normal_elastic = s.at("fn_elastic").get<double>();
-    c.normal_damping = s.at("fn_damping").get<double>();
-    // Written since the damping rules were named; outputs only, so older checkpoints restore without them.
-    c.normal_stiffness = s.value("stiffness_n", 0.0);
-    c.normal_damping_coefficient = s.value("damping_coefficient_n", 0.0);
-    c.damping_mass = s.value("damping_mass", 0.0);
-    c.tangential = json_vec(s.at("ft"));
-    c.relative_velocity = json_vec(s.at("vrel"));
-    c.torque_a = json_vec(s.at("torque_a"));
-    c.torque_b = json_vec(s.at("torque_b"));
-    c.sliding = s.at("sliding").get<bool>();
+    c.tangential_overlap = s.history;
+    c.normal = s.normal;
+    c.overlap = s.overlap;
+    c.point = s.point;
+    c.normal_elastic = s.normal_elastic;
+    c.normal_damping = s.normal_damping;
+    c.normal_stiffness = s.normal_stiffness;
+    c.normal_damping_coefficient = s.normal_damping_coefficient;
+    c.damping_mass = s.damping_mass;
+    c.tangential = s.tangential;
+    c.relative_velocity = s.relative_velocity;
+    c.torque_a = s.torque_a;
+    c.torque_b = s.torque_b;
+    c.sliding = s.sliding;
     contacts_.push_back(c);
   }
+  // The checkpoint format keeps no energy terms: a new account starts with the next step.
+  energy_.assign(config_.track_energy ? contacts_.size() : 0, contact::ContactEnergy{});
+  ended_energy_ = {};
+  rotation_error_.assign(bodies_.size(), 0.0);
+  energy_primed_ = false;
   update_spheres();
 }
 
