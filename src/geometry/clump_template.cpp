@@ -6,9 +6,11 @@
 #include "geometry/mass_properties.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace cordem::geometry {
 
@@ -94,6 +96,13 @@ ClumpTemplate make_clump_template(std::string name, std::span<const Vec3> center
     t.local_center.push_back(axes.transpose() * (centers[i] - mp.centroid));
     t.bounding_radius = std::max(t.bounding_radius, t.local_center.back().norm() + radii[i]);
   }
+  // Moments of inertia grow as r^5: spheres beyond ~1e61 (in any unit) overflow them, and a body would run on NaN.
+  if (!std::isfinite(t.volume) || !t.principal_inertia_per_density.allFinite() || !std::isfinite(t.bounding_radius) ||
+      !t.principal_to_input.coeffs().allFinite())
+    throw std::invalid_argument(fmt::format("the union's volume {:g} or moments of inertia per density ({:g}, {:g}, {:g}) "
+                                            "are beyond double precision (spheres too large)",
+                                            t.volume, t.principal_inertia_per_density.x(),
+                                            t.principal_inertia_per_density.y(), t.principal_inertia_per_density.z()));
   return t;
 }
 

@@ -460,7 +460,12 @@ Scene build_scene(toml::table& doc, const Context& ctx) {
       if (!sphere_templates.count(radius)) {
         const Vec3 c = Vec3::Zero();
         sphere_templates[radius] = static_cast<body::TemplateId>(shapes.size());
-        shapes.push_back(geometry::make_clump_template(fmt::format("sphere:{}", radius), std::span(&c, 1), std::span(&radius, 1)));
+        try {
+          shapes.push_back(
+              geometry::make_clump_template(fmt::format("sphere:{}", radius), std::span(&c, 1), std::span(&radius, 1)));
+        } catch (const std::invalid_argument& e) {
+          r.fail_at(*r.node("radius"), "radius", e.what());
+        }
       }
       b.shape = sphere_templates[radius];
     }
@@ -508,6 +513,19 @@ Scene build_scene(toml::table& doc, const Context& ctx) {
                             scene.duration, config.time_step, steps, kMaxSteps));
   }
   sim.reject_unknown_keys();
+  for (const auto& b : pending) {
+    // A template of spheres beyond ~1e60 m has moments of inertia that overflow, and the body would run on NaN.
+    const body::Shape& shape = shapes[b.shape];
+    const double density = materials[b.material].density;
+    const double mass = density * shape.volume;
+    const Vec3 inertia = density * shape.principal_inertia_per_density;
+    if (!std::isfinite(mass) || !(mass > 0) || !inertia.allFinite() || !std::isfinite(shape.bounding_radius))
+      TomlReader(*b.table, b.prefix, ctx.file)
+          .fail(b.table->contains("radius") ? "radius" : "template", fmt::format("a body of mass {:g} kg with principal moments of inertia ({:g}, {:g}, {:g}) "
+                                        "kg m^2 and bounding radius {:g} m is beyond double precision (check the "
+                                        "sphere sizes and length_unit)",
+                                        mass, inertia.x(), inertia.y(), inertia.z(), shape.bounding_radius));
+  }
   for (const auto& b : pending)
     if (!b.fixed) check_step_travel(TomlReader(*b.table, b.prefix, ctx.file), shapes[b.shape], b.v, b.w, config.time_step);
 

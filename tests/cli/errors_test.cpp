@@ -77,6 +77,19 @@ TEST(CliErrors, MisspeltOptionalKeyGetsTheNearestValidKey) {
   EXPECT_TRUE(mentions(r.err, "rolling_fricton: unknown key (did you mean 'rolling_friction'?)"));
 }
 
+TEST(CliErrors, ASphereTooLargeForDoublePrecisionIsRefusedAtItsRadius) {
+  // Moments of inertia grow as rho r^5: 3e61 m overflows them once multiplied by the density, 1e62 m already per
+  // unit density. Before, the first ran on infinite inertia and the second ended in "the state has diverged".
+  for (const std::string radius : {"3e61", "1e62"}) {
+    const auto scene = scene_with("huge_sphere_" + radius, "radius = 0.004", "radius = " + radius);
+    const auto r = run_cordem("simulate " + scene.string() + " --out " + (scene.parent_path() / "out").string());
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    const std::string where = scene.string() + ":" + std::to_string(line_of(scene, "radius = " + radius));
+    EXPECT_TRUE(mentions(r.err, where + ": bodies.0.radius:")) << r.err;
+    EXPECT_TRUE(mentions(r.err, "beyond double precision")) << r.err;
+  }
+}
+
 TEST(CliErrors, BadValueFromSetIsBlamedOnTheFlagNotOnTheFile) {
   const auto scene = source_dir() / "examples" / "sphere_on_plane.toml";
   const auto out = scratch_dir("set_blame") / "out";

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 #include <vector>
 
@@ -107,6 +108,17 @@ TEST(ClumpTemplate, RejectsInvalidSpheres) {
   const std::vector<Vec3> c{Vec3::Zero()};
   const std::vector<double> r{-1.0};
   EXPECT_THROW(make_clump_template("bad", c, r), std::invalid_argument);
+}
+
+TEST(ClumpTemplate, RefusesSpheresWhoseMomentsOfInertiaOverflow) {
+  // I ~ r^5: finite up to r ~ 1e61 (DBL_MAX^(1/5) = 1.3e61); a fuzzed template at 2e87 m made every body NaN.
+  const std::vector<Vec3> c{Vec3(0, 0, 1), Vec3(3, 0, 0), Vec3(1.5, 2.4, 0)};
+  EXPECT_THROW(make_clump_template("huge", c, std::vector<double>{2e87, 2.2, 1.9}), std::invalid_argument);
+  // Large but representable spheres are still taken, with finite properties.
+  const ClumpTemplate t = make_clump_template("large", c, std::vector<double>{1e40, 2.2, 1.9});
+  EXPECT_TRUE(std::isfinite(t.volume));
+  EXPECT_TRUE(t.principal_inertia_per_density.allFinite());
+  EXPECT_NEAR(t.volume, 4.0 / 3.0 * kPi * 1e120, 1e-12 * t.volume);
 }
 
 }  // namespace
