@@ -130,8 +130,9 @@ run_soak() {
   local dir=$build/soak cordem=$build/bin/cordem failed=0
   mkdir -p "$dir"
   # Leaks are reported (and fail the exit status) at exit; CORDEM_VALIDATE (on in this preset) makes a NaN or
-  # infinity in any body or contact an error at the step it appears.
-  export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1
+  # infinity in any body or contact an error at the step it appears. A small quarantine of freed memory (ASan's
+  # default holds 256 MB) lets the RSS samples level off, so growth over time means growth.
+  export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1:quarantine_size_mb=16
   export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
   if [ "$what" != campaign ]; then
     python3 - "$spheres" "$steps" >"$dir/scene.toml" <<'PY'
