@@ -16,6 +16,14 @@
 
 namespace cordem::scene {
 
+void describe_two_bodies(analysis::CollisionRecord& record, const integrate::World& world, long first_id) {
+  for (int i = 0; i < 2; ++i) {
+    record.body[i].id = first_id + i;
+    record.body[i].mass = world.bodies().mass[i];
+    record.body[i].principal_moments = world.bodies().principal_inertia[i];
+  }
+}
+
 analysis::Sample collision_sample(const integrate::World& world, std::vector<ContactExtras>* extras) {
   analysis::Sample s;
   s.time = world.time();
@@ -107,11 +115,7 @@ CollisionTestResult finish_collision(integrate::World& world, const CollisionTes
   result.walls = world.walls();
   auto& rec = result.record;
   rec.body_source = rec.contact_source = "collision test";
-  for (int i = 0; i < 2; ++i) {
-    rec.body[i].id = i + 1;
-    rec.body[i].mass = world.bodies().mass[i];
-    rec.body[i].principal_moments = world.bodies().principal_inertia[i];
-  }
+  describe_two_bodies(rec, world, 1);
   const double dt = world.config().time_step;
   const double interval = config.materials.sample_interval;
   double next_sample = first_sample.time;

@@ -79,4 +79,8 @@ CollisionTestResult run_collision_test(const CollisionTestConfig& config);
 /// contact normals point from body 1's sphere into body 0's. extras, if given, receives what the sample lacks.
 analysis::Sample collision_sample(const integrate::World& world, std::vector<ContactExtras>* extras = nullptr);
 
+/// Fills the record's two bodies (ids first_id and first_id + 1) with the masses and principal moments of bodies 0 and
+/// 1 of the world, as the analyser needs them next to collision_sample's samples.
+void describe_two_bodies(analysis::CollisionRecord& record, const integrate::World& world, long first_id);
+
 }  // namespace cordem::scene

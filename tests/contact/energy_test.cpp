@@ -55,11 +55,7 @@ BudgetRun run_budget(integrate::World& world, long max_steps = 2'000'000) {
   const integrate::EnergyBudget start = world.energy_budget();
   run.initial_kinetic = start.kinetic;
   analysis::CollisionRecord rec;
-  for (int i = 0; i < 2; ++i) {
-    rec.body[i].id = i;
-    rec.body[i].mass = world.bodies().mass[i];
-    rec.body[i].principal_moments = world.bodies().principal_inertia[i];
-  }
+  scene::describe_two_bodies(rec, world, 0);
   rec.samples.push_back(scene::collision_sample(world));
   int after = 0;
   while (static_cast<long>(world.steps()) < max_steps && after < 20) {

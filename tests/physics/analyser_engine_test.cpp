@@ -18,11 +18,7 @@ namespace {
 analysis::CollisionResult simulate_and_analyse(integrate::World& world, double friction) {
   world.initialize();
   analysis::CollisionRecord rec;
-  for (int i = 0; i < 2; ++i) {
-    rec.body[i].id = i;
-    rec.body[i].mass = world.bodies().mass[i];
-    rec.body[i].principal_moments = world.bodies().principal_inertia[i];
-  }
+  scene::describe_two_bodies(rec, world, 0);
   rec.samples.push_back(scene::collision_sample(world));
   bool touched = false;
   for (int s = 0; s < 10'000'000; ++s) {
