@@ -143,7 +143,7 @@ body::Shape read_template(const TomlReader& r, const std::string& name, const Co
   try {
     return geometry::make_clump_template(name, centers, radii);
   } catch (const std::invalid_argument& e) {
-    r.fail("spheres", e.what());
+    r.fail(has_csv ? "csv" : "spheres", e.what());
   }
 }
 

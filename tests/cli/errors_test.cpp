@@ -90,6 +90,22 @@ TEST(CliErrors, ASphereTooLargeForDoublePrecisionIsRefusedAtItsRadius) {
   }
 }
 
+TEST(CliErrors, ACsvTemplateRefusedForItsSpheresIsBlamedOnItsCsvKey) {
+  // The user wrote csv = "...", not spheres = [...]: the message must name the key they wrote.
+  const auto dir = scratch_dir("csv_template_refused");
+  std::ofstream(dir / "grain.csv") << "x,y,z,r\n0,0,0,1e62\n";
+  std::string text = slurp(source_dir() / "examples" / "sphere_on_plane.toml");
+  text += "\n[templates.huge]\ncsv = \"grain.csv\"\n";
+  const auto at = text.find("radius = 0.004");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, std::string("radius = 0.004").size(), "template = \"huge\"");
+  std::ofstream(dir / "scene.toml") << text;
+  const auto r = run_cordem("simulate " + (dir / "scene.toml").string() + " --out " + (dir / "out").string());
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_TRUE(mentions(r.err, "templates.huge.csv: ")) << r.err;
+  EXPECT_TRUE(mentions(r.err, "beyond double precision")) << r.err;
+}
+
 TEST(CliErrors, BadValueFromSetIsBlamedOnTheFlagNotOnTheFile) {
   const auto scene = source_dir() / "examples" / "sphere_on_plane.toml";
   const auto out = scratch_dir("set_blame") / "out";
