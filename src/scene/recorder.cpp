@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <stdexcept>
@@ -147,6 +148,7 @@ Recorder::Recorder(const Scene& scene, std::filesystem::path dir)
     : scene_(scene), dir_(std::move(dir)), clock_(scene.output, *scene.world) {
   std::filesystem::create_directories(dir_);
   const integrate::World& world = *scene.world;
+  if (world.config().track_energy) initial_energy_ = world.energy_budget();
   const auto& b = world.bodies();
   std::vector<BodyPropertiesRow> props;
   for (std::size_t i = 0; i < b.size(); ++i) {
@@ -251,6 +253,31 @@ nlohmann::json Recorder::finish(const integrate::World& world, double wall_secon
       {"cpu_s", cpu_seconds},
       {"time_series", nlohmann::json::array()},
   };
+  if (initial_energy_) {
+    // Every term of the budget (docs/energy.md); total() stays at its initial value to round-off, and closure says
+    // by how much it moved, relative to the initial kinetic energy.
+    const integrate::EnergyBudget e = world.energy_budget();
+    const contact::EnergyAccount& c = e.contacts;
+    const double scale = std::max(initial_energy_->kinetic, std::abs(initial_energy_->total()));
+    summary["energy_budget"] = {
+        {"kinetic", e.kinetic},
+        {"potential", e.potential},
+        {"verlet_half_kick", e.verlet},
+        {"elastic_normal", c.normal_elastic},
+        {"elastic_tangential", c.tangential_elastic},
+        {"dissipated_normal_damping", c.normal_damping},
+        {"dissipated_tangential_damping", c.tangential_damping},
+        {"dissipated_sliding", c.sliding},
+        {"dissipated_rolling", c.rolling},
+        {"residual_normal", c.normal_residual},
+        {"residual_tangential", c.tangential_residual},
+        {"rotation_integrator", e.rotation_integrator},
+        {"total", e.total()},
+        {"initial_total", initial_energy_->total()},
+        {"initial_kinetic", initial_energy_->kinetic},
+        {"closure", scale > 0 ? std::abs(e.total() - initial_energy_->total()) / scale : 0.0},
+    };
+  }
   // Which series this run wrote: a folder may hold another run's, from a scene that recorded more.
   if (bodies_) summary["time_series"].push_back("bodies.csv");
   if (contacts_) summary["time_series"].push_back("contacts.csv");

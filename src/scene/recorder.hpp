@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -108,6 +109,8 @@ class Recorder {
   std::unique_ptr<VtkSeries> vtk_;
   double next_vtk_ = 0;
   std::size_t next_checkpoint_ = 0;
+  /// The budget when the recorder started (simulation.energy_budget): summary.json states the closure against it.
+  std::optional<integrate::EnergyBudget> initial_energy_;
 };
 
 }  // namespace cordem::scene

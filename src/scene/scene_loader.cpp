@@ -409,6 +409,7 @@ Scene build_scene(toml::table& doc, const Context& ctx) {
   config.threads = static_cast<int>(threads);
   config.fast_forward = sim.boolean("fast_forward", true);
   config.exact_free_flight = sim.boolean("exact_free_flight", false);
+  config.track_energy = sim.boolean("energy_budget", false);
   config.cell_size = sim.number("cell_size", 0.0);
   if (config.cell_size < 0) sim.fail_at(*sim.node("cell_size"), "cell_size", "must not be negative");
   scene.duration = sim.number("duration");
@@ -568,7 +569,8 @@ Scene build_scene(toml::table& doc, const Context& ctx) {
                     {"walls", scene.world->walls().size()},
                     {"threads", config.threads},
                     {"fast_forward", config.fast_forward},
-                    {"exact_free_flight", config.exact_free_flight}};
+                    {"exact_free_flight", config.exact_free_flight},
+                    {"energy_budget", config.track_energy}};
   return scene;
 }
 

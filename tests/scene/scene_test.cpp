@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 
 namespace cordem {
@@ -45,6 +46,30 @@ TEST(SimulateExamples, TwoClumpsCollideAndAreSampledAtTheHighRate) {
   for (std::size_t i = 1; i < times.size(); ++i)
     if (times[i] > times[i - 1]) smallest_gap = std::min(smallest_gap, times[i] - times[i - 1]);
   EXPECT_LT(smallest_gap, 2.1e-6);
+}
+
+TEST(Simulate, EnergyBudgetInTheSummaryClosesToRoundOff) {
+  // Two clumps collide with friction and rolling friction: kinetic + potential + stored + dissipated + residuals,
+  // from the laws' own terms (docs/energy.md), is conserved by construction up to round-off (a few ulps of the
+  // energies per step over ~1e4 force evaluations: 1e-9 of the initial kinetic energy is a wide margin).
+  const auto dir = scratch_dir("energy_budget");
+  const auto r = run_cordem("simulate " + example("two_clumps.toml") + " --out " + dir.string() +
+                            " --quiet --set simulation.energy_budget=true");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto summary = nlohmann::json::parse(slurp(dir / "summary.json"));
+  ASSERT_TRUE(summary.contains("energy_budget"));
+  const auto& e = summary["energy_budget"];
+  EXPECT_TRUE(summary["settings"]["energy_budget"].get<bool>());
+  const double initial_kinetic = e["initial_kinetic"].get<double>();
+  ASSERT_GT(initial_kinetic, 0.0);
+  EXPECT_LT(e["closure"].get<double>(), 1e-9);
+  EXPECT_LT(std::abs(e["total"].get<double>() - e["initial_total"].get<double>()), 1e-9 * initial_kinetic);
+  // The collision happened and dissipated: the damping took a visible share of the energy.
+  EXPECT_GT(e["dissipated_normal_damping"].get<double>(), 1e-3 * initial_kinetic);
+  // Without the key there is no budget (and no cost).
+  const auto plain = scratch_dir("energy_budget_off");
+  ASSERT_EQ(run_cordem("simulate " + example("two_clumps.toml") + " --out " + plain.string() + " --quiet").exit_code, 0);
+  EXPECT_FALSE(nlohmann::json::parse(slurp(plain / "summary.json")).contains("energy_budget"));
 }
 
 TEST(Checkpoint, ResumedRunEndsBitIdenticalToTheUninterruptedRun) {
