@@ -275,13 +275,21 @@ void World::merge_contacts() {
     return;
   }
   // Both lists are in key order: one merge pass carries every continuing contact over.
+  // The energy accounts travel with their contacts in the same pass; a contact that ended closes its account.
+  const bool energy = config_.track_energy;
+  if (energy) {
+    energy_.resize(contacts_.size());
+    next_energy_.assign(n, contact::ContactEnergy{});
+  }
   next_contacts_.resize(n);
   std::size_t old = 0;
   for (std::size_t k = 0; k < n; ++k) {
-    while (old < contacts_.size() && contact_keys_[old] < keys_[k]) ++old;
+    for (; old < contacts_.size() && contact_keys_[old] < keys_[k]; ++old)
+      if (energy) close_energy(old);
     Contact& c = next_contacts_[k];
     if (old < contacts_.size() && contact_keys_[old] == keys_[k]) {
-      c = contacts_[old];
+      if (energy) next_energy_[k] = energy_[old];
+      c = contacts_[old++];
     } else {
       c = Contact{};
       c.sphere_a = keys_[k].sphere_a;
@@ -290,29 +298,20 @@ void World::merge_contacts() {
     }
     set_wall_hit(c, k);
   }
-  if (config_.track_energy) carry_energy();
+  if (energy) {
+    for (; old < contacts_.size(); ++old) close_energy(old);
+    energy_.swap(next_energy_);
+  }
   contacts_.swap(next_contacts_);
   contact_keys_.swap(keys_);
 }
 
-void World::carry_energy() {
-  const auto key = [](const Contact& c) { return std::make_tuple(c.wall, c.sphere_a, c.sphere_b); };
-  energy_.resize(contacts_.size());
-  next_energy_.assign(next_contacts_.size(), contact::ContactEnergy{});
+void World::close_energy(std::size_t k) {
   // A contact that ended did the first half of the step's work with its last force and the second with none;
-  // its stored energy left without work (it is in the residual). Serial, in key order: deterministic.
-  const auto close = [&](std::size_t k) {
-    contact::EnergyAccount a = energy_[k].account;
-    contact::advance(a, energy_[k].power, contact::ContactPower{}, 0.0, 0.0, 0.0, config_.time_step);
-    ended_energy_ += a;
-  };
-  std::size_t old = 0;
-  for (std::size_t k = 0; k < next_contacts_.size(); ++k) {
-    while (old < contacts_.size() && key(contacts_[old]) < key(next_contacts_[k])) close(old++);
-    if (old < contacts_.size() && key(contacts_[old]) == key(next_contacts_[k])) next_energy_[k] = energy_[old++];
-  }
-  while (old < contacts_.size()) close(old++);
-  energy_.swap(next_energy_);
+  // its stored energy left without work (it is in the residual). Called in key order: deterministic.
+  contact::EnergyAccount a = energy_[k].account;
+  contact::advance(a, energy_[k].power, contact::ContactPower{}, 0.0, 0.0, 0.0, config_.time_step);
+  ended_energy_ += a;
 }
 
 void World::contact_geometry(Contact& c) const {

@@ -195,8 +195,8 @@ class World {
   /// Forces and torques of every contact, the loop instantiated for one law.
   template <class Law>
   void evaluate_contacts_with(const Law& law);
-  /// Carries the energy records over from contacts_ to next_contacts_ and closes those of ended contacts.
-  void carry_energy();
+  /// Closes the energy account of contacts_[k], which has ended, into the ended contacts' total.
+  void close_energy(std::size_t k);
   /// Advances every contact's energy account to this evaluation (start: only records it).
   void account_energy(bool start);
   /// contact_point_shared: scales each contact's mass by its share S_k / sum S_j of its body pair's stiffness.
