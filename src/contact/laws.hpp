@@ -14,57 +14,87 @@
 namespace cordem::contact {
 
 /// What a rolling model needs beyond the normal force: both bodies' angular velocities and the contact geometry.
-struct RollingInput {
-  Vec3 normal;
-  Vec3 omega_a, omega_b;  // angular velocities of the two bodies (omega_b unused for a wall)
-  Vec3 arm_a, arm_b;      // contact point minus each body's centre of mass (arm_b unused for a wall)
+template <class V>
+struct BasicRollingInput {
+  V normal;
+  V omega_a, omega_b;  // angular velocities of the two bodies (omega_b unused for a wall)
+  V arm_a, arm_b;      // contact point minus each body's centre of mass (arm_b unused for a wall)
   double radius_a = 0, radius_b = 0;  // the two element spheres (radius_b unused for a wall)
   double effective_radius = 0;
   bool wall = false;
 };
+using RollingInput = BasicRollingInput<Vec3>;
+using RollingLaneInput = BasicRollingInput<Lane3>;
 
 /// Rolling-friction torques on the two bodies (about their centres of mass).
 struct RollingTorques {
   Vec3 a = Vec3::Zero();
   Vec3 b = Vec3::Zero();
 };
+struct RollingLaneTorques {
+  Lane3 a, b;
+};
 
-struct NoRolling {
+/// The rolling models: lane_torques is the model (on Lane3, for the sweeps), torques the same on Vec3.
+template <class Model>
+struct RollingModelBase {
+  RollingTorques torques(double rolling_friction, const HertzMindlinResult& r, const RollingInput& in) const {
+    const RollingLaneInput lane{lane3(in.normal), lane3(in.omega_a), lane3(in.omega_b), lane3(in.arm_a),
+                                lane3(in.arm_b),  in.radius_a,       in.radius_b,       in.effective_radius,
+                                in.wall};
+    const RollingLaneTorques t =
+        static_cast<const Model&>(*this).lane_torques(rolling_friction, r.normal_elastic, r.normal_damping, lane);
+    return {vec3(t.a), vec3(t.b)};
+  }
+  friend bool operator==(const RollingModelBase&, const RollingModelBase&) = default;
+};
+
+struct NoRolling : RollingModelBase<NoRolling> {
   static constexpr RollingModel model = RollingModel::none;
-  RollingTorques torques(double, const HertzMindlinResult&, const RollingInput&) const { return {}; }
+  RollingLaneTorques lane_torques(double, double, double, const RollingLaneInput&) const { return {}; }
+  friend bool operator==(const NoRolling&, const NoRolling&) = default;
 };
 
 /// EDEM Standard rolling friction: each body's own omega and lever, spec §2.7.
-struct EdemRolling {
+struct EdemRolling : RollingModelBase<EdemRolling> {
   static constexpr RollingModel model = RollingModel::edem_cdt;
   RollingLever lever = RollingLever::com_distance;
   RollingForce force = RollingForce::total;
   bool tangent_projection = false;
-  RollingTorques torques(double rolling_friction, const HertzMindlinResult& r, const RollingInput& in) const {
-    const double f = force == RollingForce::total ? r.normal_total() : r.normal_elastic;
+  constexpr EdemRolling() = default;
+  constexpr EdemRolling(RollingLever l, RollingForce f, bool projection)
+      : lever(l), force(f), tangent_projection(projection) {}
+  friend bool operator==(const EdemRolling&, const EdemRolling&) = default;
+  RollingLaneTorques lane_torques(double rolling_friction, double normal_elastic, double normal_damping,
+                                  const RollingLaneInput& in) const {
+    const double f = force == RollingForce::total ? normal_elastic + normal_damping : normal_elastic;
     const bool by_radius = lever == RollingLever::sphere_radius;
-    RollingTorques t;
-    t.a = edem_rolling_torque(rolling_friction, f, by_radius ? in.radius_a : in.arm_a.norm(), in.omega_a, in.normal,
+    RollingLaneTorques t;
+    t.a = edem_rolling_torque(rolling_friction, f, by_radius ? in.radius_a : norm(in.arm_a), in.omega_a, in.normal,
                               tangent_projection);
-    if (!in.wall)
-      t.b = edem_rolling_torque(rolling_friction, f, by_radius ? in.radius_b : in.arm_b.norm(), in.omega_b, in.normal,
-                                tangent_projection);
+    t.b = select(in.wall, Lane3{},
+                 edem_rolling_torque(rolling_friction, f, by_radius ? in.radius_b : norm(in.arm_b), in.omega_b,
+                                     in.normal, tangent_projection));
     return t;
   }
 };
 
 /// LIGGGHTS cdt (spec §3.5): relative omega, effective radius, equal and opposite; walls use the particle's own omega.
-struct LiggghtsRolling {
+struct LiggghtsRolling : RollingModelBase<LiggghtsRolling> {
   static constexpr RollingModel model = RollingModel::liggghts_cdt;
   RollingForce force = RollingForce::elastic;
   bool tangent_projection = true;
-  RollingTorques torques(double rolling_friction, const HertzMindlinResult& r, const RollingInput& in) const {
-    const double f = force == RollingForce::total ? r.normal_total() : r.normal_elastic;
-    const Vec3 w_rel = in.wall ? in.omega_a : Vec3(in.omega_a - in.omega_b);
-    const Vec3 tau = -edem_rolling_torque(rolling_friction, f, in.effective_radius, w_rel, in.normal, tangent_projection);
-    RollingTorques t;
+  constexpr LiggghtsRolling() = default;
+  constexpr LiggghtsRolling(RollingForce f, bool projection) : force(f), tangent_projection(projection) {}
+  friend bool operator==(const LiggghtsRolling&, const LiggghtsRolling&) = default;
+  RollingLaneTorques lane_torques(double rolling_friction, double normal_elastic, double normal_damping,
+                                  const RollingLaneInput& in) const {
+    const double f = force == RollingForce::total ? normal_elastic + normal_damping : normal_elastic;
+    const Lane3 w_rel = select(in.wall, in.omega_a, in.omega_a - in.omega_b);
+    const Lane3 tau = -edem_rolling_torque(rolling_friction, f, in.effective_radius, w_rel, in.normal, tangent_projection);
+    RollingLaneTorques t;
     t.a = -tau;
-    if (!in.wall) t.b = tau;
+    t.b = select(in.wall, Lane3{}, tau);
     return t;
   }
 };
@@ -77,10 +107,15 @@ struct HertzMindlinLaw {
   using rolling_type = Rolling;
   HertzMindlinRules rules;
   Rolling rolling;
+  friend bool operator==(const HertzMindlinLaw&, const HertzMindlinLaw&) = default;
 
   HertzMindlinResult evaluate(const body::PairParams& pair, const HertzMindlinInput& in, Vec3& tangential_overlap,
                               double dt) const {
     return hertz_mindlin_step<History>(pair, in, tangential_overlap, dt, rules);
+  }
+  HertzMindlinLaneResult evaluate(const body::PairParams& pair, const HertzMindlinLaneInput& in,
+                                  Lane3& tangential_overlap, double dt) const {
+    return hertz_mindlin_lane<History>(pair, in, tangential_overlap, dt, rules);
   }
   RollingTorques rolling_torques(const body::PairParams& pair, const HertzMindlinResult& r,
                                  const RollingInput& in) const {

@@ -257,53 +257,51 @@ void World::find_contacts() {
 
 void World::merge_contacts() {
   const std::size_t n = keys_.size(), walls_from = n - wall_hits_.size();
-  const auto key = [](const Contact& c) { return ContactKey{c.wall, c.sphere_a, c.sphere_b}; };
-  const auto set_wall_hit = [&](Contact& c, std::size_t k) {
-    if (k < walls_from) return;
-    c.normal = wall_hits_[k - walls_from].normal;
-    c.overlap = wall_hits_[k - walls_from].overlap;
-  };
-  // A contact that continues keeps its Contact: its history, and its last results until evaluate_contacts()
-  // overwrites them; a new one starts from a default Contact. Mostly the contacts are those of the last step.
-  // contact_keys_ mirrors contacts_'s identities compactly, so the comparison reads 12 bytes per contact.
-  if (contact_keys_.size() != contacts_.size()) {
-    contact_keys_.resize(contacts_.size());
-    for (std::size_t k = 0; k < contacts_.size(); ++k) contact_keys_[k] = key(contacts_[k]);
-  }
-  if (contact_keys_ == keys_) {
-    for (std::size_t k = walls_from; k < n; ++k) set_wall_hit(contacts_[k], k);
-    return;
-  }
-  // Both lists are in key order: one merge pass carries every continuing contact over.
-  // The energy accounts travel with their contacts in the same pass; a contact that ended closes its account.
-  const bool energy = config_.track_energy;
-  if (energy) {
-    energy_.resize(contacts_.size());
-    next_energy_.assign(n, contact::ContactEnergy{});
-  }
-  next_contacts_.resize(n);
-  std::size_t old = 0;
-  for (std::size_t k = 0; k < n; ++k) {
-    for (; old < contacts_.size() && contact_keys_[old] < keys_[k]; ++old)
-      if (energy) close_energy(old);
-    Contact& c = next_contacts_[k];
-    if (old < contacts_.size() && contact_keys_[old] == keys_[k]) {
-      if (energy) next_energy_[k] = energy_[old];
-      c = contacts_[old++];
-    } else {
-      c = Contact{};
-      c.sphere_a = keys_[k].sphere_a;
-      c.sphere_b = keys_[k].sphere_b;
-      c.wall = keys_[k].wall;
+  contact_rows_valid_ = false;
+  // A contact that continues keeps its history; a new one starts from zero. Mostly the contacts are those of the
+  // last step: then nothing moves. Every other column is rewritten by the evaluation that follows.
+  if (contacts_.id != keys_) {
+    // Both lists are in key order: one merge pass carries every continuing contact over. The energy accounts
+    // travel with their contacts in the same pass; a contact that ended closes its account.
+    const bool energy = config_.track_energy;
+    if (energy) {
+      energy_.resize(contacts_.size());
+      next_energy_.assign(n, contact::ContactEnergy{});
     }
-    set_wall_hit(c, k);
+    next_history_.resize(n);
+    const std::vector<contact::ContactId>& old_ids = contacts_.id;
+    std::size_t old = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      for (; old < old_ids.size() && old_ids[old] < keys_[k]; ++old)
+        if (energy) close_energy(old);
+      Vec3 xi = Vec3::Zero();
+      if (old < old_ids.size() && old_ids[old] == keys_[k]) {
+        if (energy) next_energy_[k] = energy_[old];
+        xi = contacts_.tangential_overlap.get(old++);
+      }
+      next_history_.set(k, xi);
+    }
+    if (energy) {
+      for (; old < old_ids.size(); ++old) close_energy(old);
+      energy_.swap(next_energy_);
+    }
+    contacts_.id.swap(keys_);
+    std::swap(contacts_.tangential_overlap, next_history_);
+    contacts_.resize_results(n);
   }
-  if (energy) {
-    for (; old < contacts_.size(); ++old) close_energy(old);
-    energy_.swap(next_energy_);
+  for (std::size_t k = walls_from; k < n; ++k) {
+    contacts_.normal.set(k, wall_hits_[k - walls_from].normal);
+    contacts_.overlap[k] = wall_hits_[k - walls_from].overlap;
   }
-  contacts_.swap(next_contacts_);
-  contact_keys_.swap(keys_);
+}
+
+const std::vector<Contact>& World::contacts() const {
+  if (!contact_rows_valid_) {
+    contact_rows_.resize(contacts_.size());
+    for (std::size_t k = 0; k < contacts_.size(); ++k) contact_rows_[k] = contacts_.get(k);
+    contact_rows_valid_ = true;
+  }
+  return contact_rows_;
 }
 
 void World::close_energy(std::size_t k) {
@@ -314,27 +312,16 @@ void World::close_energy(std::size_t k) {
   ended_energy_ += a;
 }
 
-void World::contact_geometry(Contact& c) const {
-  const std::uint32_t ia = c.sphere_a;
-  const double ra = sphere_radius_[ia];
-  const Vec3& xa = sphere_center_[ia];
-  if (!c.is_wall()) {
-    // A wall contact's normal and overlap come from the wall's narrow phase (find_contacts).
-    const Vec3 d = xa - sphere_center_[c.sphere_b];
-    const double dist = d.norm();
-    c.normal = d / dist;
-    c.overlap = ra + sphere_radius_[c.sphere_b] - dist;
-  }
-  c.point = xa - (ra - 0.5 * c.overlap) * c.normal;
-}
-
 template <contact::DampingMass Rule>
-double World::damping_mass(const Contact& c) const {
-  const std::uint32_t ba = sphere_body_[c.sphere_a];
+double World::damping_mass(std::size_t k) const {
+  const contact::ContactId& id = contacts_.id[k];
+  const bool wall = id.wall >= 0;
+  const std::uint32_t ba = sphere_body_[id.sphere_a];
   if constexpr (Rule == contact::DampingMass::contact_point || Rule == contact::DampingMass::contact_point_shared) {
     // 1/m = sum over both bodies of 1/M + (r x n)^T I^-1 (r x n); a wall or fixed body adds nothing.
-    double inverse = bodies_.inverse_mass_at(ba, c.point, c.normal);
-    if (!c.is_wall()) inverse += bodies_.inverse_mass_at(sphere_body_[c.sphere_b], c.point, c.normal);
+    const Vec3 point = contacts_.point.get(k), normal = contacts_.normal.get(k);
+    double inverse = bodies_.inverse_mass_at(ba, point, normal);
+    if (!wall) inverse += bodies_.inverse_mass_at(sphere_body_[id.sphere_b], point, normal);
     return inverse > 0.0 ? 1.0 / inverse : std::numeric_limits<double>::infinity();
   } else {
     // The other rules give each side a mass and combine them as m1 m2 / (m1 + m2).
@@ -353,21 +340,35 @@ double World::damping_mass(const Contact& c) const {
         return bodies_.mass[body];
       }
     };
-    const double ma = side(ba, c.sphere_a);
-    if (c.is_wall()) return ma;
-    const double mb = side(sphere_body_[c.sphere_b], c.sphere_b);
+    const double ma = side(ba, id.sphere_a);
+    if (wall) return ma;
+    const double mb = side(sphere_body_[id.sphere_b], id.sphere_b);
     return std::isinf(ma) ? mb : (std::isinf(mb) ? ma : ma * mb / (ma + mb));
   }
 }
 
 template <contact::DampingMass Rule>
-void World::prepare_contacts() {
-  // Entering an OpenMP region costs more than a few dozen contacts: small scenes (the collision test) stay serial.
-  parallel_for(config_.threads, contacts_.size(), kParallelContacts, [&](std::size_t k) {
-    Contact& c = contacts_[k];
-    contact_geometry(c);
-    c.damping_mass = damping_mass<Rule>(c);
-  });
+void World::contact_geometry(std::size_t k) {
+  contact::ContactSet& c = contacts_;
+  const contact::ContactId& id = c.id[k];
+  const double ra = sphere_radius_[id.sphere_a];
+  const Vec3& xa = sphere_center_[id.sphere_a];
+  Vec3 normal;
+  double overlap;
+  if (id.wall < 0) {
+    // A wall contact's normal and overlap come from the wall's narrow phase (find_contacts).
+    const Vec3 d = xa - sphere_center_[id.sphere_b];
+    const double dist = d.norm();
+    normal = d / dist;
+    overlap = ra + sphere_radius_[id.sphere_b] - dist;
+    c.normal.set(k, normal);
+    c.overlap[k] = overlap;
+  } else {
+    normal = c.normal.get(k);
+    overlap = c.overlap[k];
+  }
+  c.point.set(k, xa - (ra - 0.5 * overlap) * normal);
+  c.damping_mass[k] = damping_mass<Rule>(k);
 }
 
 void World::share_damping_mass() {
@@ -378,15 +379,16 @@ void World::share_damping_mass() {
   share_order_.resize(n);
   share_stiffness_.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
-    const Contact& c = contacts_[k];
-    const std::uint32_t ba = sphere_body_[c.sphere_a];
-    const std::uint32_t bb = c.is_wall() ? 0 : sphere_body_[c.sphere_b];
-    const body::MaterialId mat_b =
-        c.is_wall() ? walls_[static_cast<std::size_t>(c.wall)].material : bodies_.material[bb];
-    const double ra = sphere_radius_[c.sphere_a];
-    const double radius_eff = c.is_wall() ? ra : ra * sphere_radius_[c.sphere_b] / (ra + sphere_radius_[c.sphere_b]);
-    share_stiffness_[k] = contact::hertz_normal_stiffness(pairs_.get(bodies_.material[ba], mat_b), radius_eff, c.overlap);
-    share_order_[k] = {c.wall, ba, bb, static_cast<std::uint32_t>(k)};
+    const contact::ContactId& id = contacts_.id[k];
+    const bool wall = id.wall >= 0;
+    const std::uint32_t ba = sphere_body_[id.sphere_a];
+    const std::uint32_t bb = wall ? 0 : sphere_body_[id.sphere_b];
+    const body::MaterialId mat_b = wall ? walls_[static_cast<std::size_t>(id.wall)].material : bodies_.material[bb];
+    const double ra = sphere_radius_[id.sphere_a];
+    const double radius_eff = wall ? ra : ra * sphere_radius_[id.sphere_b] / (ra + sphere_radius_[id.sphere_b]);
+    share_stiffness_[k] =
+        contact::hertz_normal_stiffness(pairs_.get(bodies_.material[ba], mat_b), radius_eff, contacts_.overlap[k]);
+    share_order_[k] = {id.wall, ba, bb, static_cast<std::uint32_t>(k)};
   }
   std::sort(share_order_.begin(), share_order_.end());
   for (std::size_t g = 0; g < n;) {
@@ -402,106 +404,181 @@ void World::share_damping_mass() {
     // A group touching at zero overlap has no stiffness and no damping to share.
     for (std::size_t j = g; total > 0.0 && j < end; ++j) {
       const std::uint32_t k = std::get<3>(share_order_[j]);
-      contacts_[k].damping_mass *= share_stiffness_[k] / total;
+      contacts_.damping_mass[k] *= share_stiffness_[k] / total;
     }
     g = end;
   }
 }
 
 void World::evaluate_contacts() {
+  contact_rows_valid_ = false;
+  // The geometry pass is compiled once per damping-mass rule. Only the shared rule needs every contact's
+  // geometry before any law runs; the others fill it block by block, right before the law.
+  using contact::DampingMass;
+  const std::size_t n = contacts_.size();
+  const auto with_law = [&](bool geometry_done) {
+    std::visit([&](const auto& law) { evaluate_contacts_with(law, geometry_done); }, law_);
+  };
   switch (config_.contact.damping_mass) {
-    case contact::DampingMass::edem: prepare_contacts<contact::DampingMass::edem>(); break;
-    case contact::DampingMass::contact_point: prepare_contacts<contact::DampingMass::contact_point>(); break;
-    case contact::DampingMass::contact_point_shared:
-      prepare_contacts<contact::DampingMass::contact_point_shared>();
+    case DampingMass::contact_point_shared:
+      parallel_for(config_.threads, (n + contact::kLawBlock - 1) / contact::kLawBlock, kParallelContacts / contact::kLawBlock,
+                   [&](std::size_t blk) {
+                     for (std::size_t k = blk * contact::kLawBlock; k < std::min(n, (blk + 1) * contact::kLawBlock); ++k)
+                       contact_geometry<DampingMass::contact_point_shared>(k);
+                   });
       share_damping_mass();
-      break;
-    case contact::DampingMass::element: prepare_contacts<contact::DampingMass::element>(); break;
-    case contact::DampingMass::sphere_share: prepare_contacts<contact::DampingMass::sphere_share>(); break;
+      return with_law(true);
+    default: return with_law(false);
   }
-  std::visit([&](const auto& law) { evaluate_contacts_with(law); }, law_);
+}
+
+template <contact::DampingMass Rule, bool GeometryDone>
+void World::gather(std::size_t begin, std::size_t end, contact::LawBlock& b) {
+  contact::ContactSet& c = contacts_;
+  for (std::size_t k = begin, j = 0; k < end; ++k, ++j) {
+    const contact::ContactId& id = c.id[k];
+    const std::uint32_t ba = sphere_body_[id.sphere_a];
+    const double ra = sphere_radius_[id.sphere_a];
+    if constexpr (!GeometryDone) contact_geometry<Rule>(k);
+    const Vec3 point = c.point.get(k);
+    const Vec3 arm_a = point - bodies_.position[ba];
+    const Vec3 va = bodies_.velocity[ba] + bodies_.angular_velocity[ba].cross(arm_a);
+    Vec3 vb = Vec3::Zero(), arm_b = Vec3::Zero(), omega_b = Vec3::Zero();
+    double rb = 0, radius_eff;
+    body::MaterialId mat_b;
+    if (id.wall >= 0) {
+      mat_b = walls_[static_cast<std::size_t>(id.wall)].material;
+      radius_eff = ra;
+    } else {
+      const std::uint32_t bb = sphere_body_[id.sphere_b];
+      rb = sphere_radius_[id.sphere_b];
+      radius_eff = ra * rb / (ra + rb);
+      mat_b = bodies_.material[bb];
+      arm_b = point - bodies_.position[bb];
+      omega_b = bodies_.angular_velocity[bb];
+      vb = bodies_.velocity[bb] + omega_b.cross(arm_b);
+    }
+    const Vec3 v = va - vb;
+    const body::PairParams& pp = pairs_.get(bodies_.material[ba], mat_b);
+    const Vec3& omega_a = bodies_.angular_velocity[ba];
+    b.nx[j] = c.normal.x[k], b.ny[j] = c.normal.y[k], b.nz[j] = c.normal.z[k];
+    b.overlap[j] = c.overlap[k];
+    b.vx[j] = v.x(), b.vy[j] = v.y(), b.vz[j] = v.z();
+    b.effective_radius[j] = radius_eff;
+    b.effective_mass[j] = c.damping_mass[k];
+    b.youngs[j] = pp.effective_youngs, b.shear[j] = pp.effective_shear, b.damping_ratio[j] = pp.damping_ratio;
+    b.friction[j] = pp.static_friction, b.rolling_friction[j] = pp.rolling_friction;
+    b.arm_ax[j] = arm_a.x(), b.arm_ay[j] = arm_a.y(), b.arm_az[j] = arm_a.z();
+    b.arm_bx[j] = arm_b.x(), b.arm_by[j] = arm_b.y(), b.arm_bz[j] = arm_b.z();
+    b.omega_ax[j] = omega_a.x(), b.omega_ay[j] = omega_a.y(), b.omega_az[j] = omega_a.z();
+    b.omega_bx[j] = omega_b.x(), b.omega_by[j] = omega_b.y(), b.omega_bz[j] = omega_b.z();
+    b.radius_a[j] = ra, b.radius_b[j] = rb;
+    b.wall[j] = id.wall >= 0 ? 1.0 : 0.0;
+    b.xi_x[j] = c.tangential_overlap.x[k], b.xi_y[j] = c.tangential_overlap.y[k], b.xi_z[j] = c.tangential_overlap.z[k];
+  }
+}
+
+void World::scatter(std::size_t begin, std::size_t end, const contact::LawBlock& b) {
+  contact::ContactSet& c = contacts_;
+  // One loop with every column: a loop per column would be a memmove call each, which costs more than the copy.
+  for (std::size_t k = begin, j = 0; k < end; ++k, ++j) {
+    c.tangential_overlap.x[k] = b.xi_x[j], c.tangential_overlap.y[k] = b.xi_y[j], c.tangential_overlap.z[k] = b.xi_z[j];
+    c.relative_velocity.x[k] = b.vx[j], c.relative_velocity.y[k] = b.vy[j], c.relative_velocity.z[k] = b.vz[j];
+    c.normal_elastic[k] = b.normal_elastic[j];
+    c.normal_damping[k] = b.normal_damping[j];
+    c.normal_stiffness[k] = b.normal_stiffness[j];
+    c.normal_damping_coefficient[k] = b.normal_damping_coefficient[j];
+    c.tangential.x[k] = b.ft_x[j], c.tangential.y[k] = b.ft_y[j], c.tangential.z[k] = b.ft_z[j];
+    c.torque_a.x[k] = b.torque_ax[j], c.torque_a.y[k] = b.torque_ay[j], c.torque_a.z[k] = b.torque_az[j];
+    c.torque_b.x[k] = b.torque_bx[j], c.torque_b.y[k] = b.torque_by[j], c.torque_b.z[k] = b.torque_bz[j];
+    c.sliding[k] = b.sliding[j] != 0.0;
+  }
+  if (config_.track_energy)
+    for (std::size_t k = begin, j = 0; k < end; ++k, ++j) {
+      contact::ContactEnergy& e = energy_[k];
+      e.tangential_stiffness = b.tangential_stiffness[j];
+      e.sliding_dissipation = b.sliding_dissipation[j];
+      e.rolling_a = Vec3(b.rolling_ax[j], b.rolling_ay[j], b.rolling_az[j]);
+      e.rolling_b = Vec3(b.rolling_bx[j], b.rolling_by[j], b.rolling_bz[j]);
+    }
+}
+
+void World::reduce(std::size_t begin, std::size_t end) {
+  // Sequential in contact order: bit-identical whatever the thread count.
+  const contact::ContactSet& c = contacts_;
+  for (std::size_t k = begin; k < end; ++k) {
+    const contact::ContactId& id = c.id[k];
+    const std::uint32_t ba = sphere_body_[id.sphere_a];
+    const Vec3 f = (c.normal_elastic[k] + c.normal_damping[k]) * c.normal.get(k) + c.tangential.get(k);  // force_on_a
+    bodies_.force[ba] += f;
+    bodies_.torque[ba] += c.torque_a.get(k);
+    if (id.wall < 0) {
+      const std::uint32_t bb = sphere_body_[id.sphere_b];
+      bodies_.force[bb] -= f;
+      bodies_.torque[bb] += c.torque_b.get(k);
+    }
+  }
+}
+
+void World::reduce(std::size_t begin, std::size_t end, const contact::LawBlock& b) {
+  // The same sums as reduce(begin, end), from the block's columns while they are in cache; the sweep's force is
+  // the same expression (Contact::force_on_a), so the bits are those of the other path.
+  for (std::size_t k = begin, j = 0; k < end; ++k, ++j) {
+    const contact::ContactId& id = contacts_.id[k];
+    const std::uint32_t ba = sphere_body_[id.sphere_a];
+    const Vec3 f(b.f_x[j], b.f_y[j], b.f_z[j]);
+    bodies_.force[ba] += f;
+    bodies_.torque[ba] += Vec3(b.torque_ax[j], b.torque_ay[j], b.torque_az[j]);
+    if (id.wall < 0) {
+      const std::uint32_t bb = sphere_body_[id.sphere_b];
+      bodies_.force[bb] -= f;
+      bodies_.torque[bb] += Vec3(b.torque_bx[j], b.torque_by[j], b.torque_bz[j]);
+    }
+  }
 }
 
 template <class Law>
-void World::evaluate_contacts_with(const Law& law) {
+void World::evaluate_contacts_with(const Law& law, bool geometry_done) {
+  using contact::DampingMass;
   const double dt = config_.time_step;
   const bool energy = config_.track_energy;
   const std::size_t n = contacts_.size();
-  const auto evaluate = [&](std::size_t k) {
-    Contact& c = contacts_[k];
-    const std::uint32_t ia = c.sphere_a;
-    const std::uint32_t ba = sphere_body_[ia];
-    const double ra = sphere_radius_[ia];
-    double radius_eff, rb = 0;
-    Vec3 vb = Vec3::Zero();
-    std::uint32_t bb = 0;
-    body::MaterialId mat_b;
-    if (c.is_wall()) {
-      mat_b = walls_[static_cast<std::size_t>(c.wall)].material;
-      radius_eff = ra;
+  const std::size_t blocks = (n + contact::kLawBlock - 1) / contact::kLawBlock;
+  const int threads = config_.threads > 1 && n >= kParallelContacts ? config_.threads : 1;
+  if (law_blocks_.size() < static_cast<std::size_t>(threads)) law_blocks_.resize(static_cast<std::size_t>(threads));
+  // One block: geometry and gather, the law's vector sweep, scatter; the block's columns stay in cache throughout.
+  const auto evaluate_block = [&](std::size_t blk, contact::LawBlock& block) {
+    const std::size_t begin = blk * contact::kLawBlock, end = std::min(n, begin + contact::kLawBlock);
+    if (geometry_done) {
+      gather<DampingMass::contact_point_shared, true>(begin, end, block);
     } else {
-      bb = sphere_body_[c.sphere_b];
-      rb = sphere_radius_[c.sphere_b];
-      radius_eff = ra * rb / (ra + rb);
-      mat_b = bodies_.material[bb];
-      vb = bodies_.velocity[bb] + bodies_.angular_velocity[bb].cross(c.point - bodies_.position[bb]);
+      switch (config_.contact.damping_mass) {
+        case DampingMass::edem: gather<DampingMass::edem, false>(begin, end, block); break;
+        case DampingMass::contact_point: gather<DampingMass::contact_point, false>(begin, end, block); break;
+        case DampingMass::contact_point_shared:
+          gather<DampingMass::contact_point_shared, false>(begin, end, block);
+          break;
+        case DampingMass::element: gather<DampingMass::element, false>(begin, end, block); break;
+        case DampingMass::sphere_share: gather<DampingMass::sphere_share, false>(begin, end, block); break;
+      }
     }
-    const Vec3 arm_a = c.point - bodies_.position[ba];
-    const Vec3 va = bodies_.velocity[ba] + bodies_.angular_velocity[ba].cross(arm_a);
-    c.relative_velocity = va - vb;
-    const body::PairParams& pp = pairs_.get(bodies_.material[ba], mat_b);
-    const contact::HertzMindlinInput in{c.normal, c.overlap, c.relative_velocity, radius_eff, c.damping_mass};
-    const contact::HertzMindlinResult r = law.evaluate(pp, in, c.tangential_overlap, dt);
-    c.normal_elastic = r.normal_elastic;
-    c.normal_damping = r.normal_damping;
-    c.normal_stiffness = r.normal_stiffness;
-    c.normal_damping_coefficient = r.normal_damping_coefficient;
-    c.tangential = r.tangential;
-    c.sliding = r.sliding;
-    const Vec3 f = c.force_on_a();
-    c.torque_a = arm_a.cross(f);
-    const Vec3 arm_b = c.is_wall() ? Vec3::Zero() : Vec3(c.point - bodies_.position[bb]);
-    c.torque_b = c.is_wall() ? Vec3::Zero() : Vec3(arm_b.cross(-f));
-    if constexpr (!std::is_same_v<typename Law::rolling_type, contact::NoRolling>) {
-      const contact::RollingInput rolling{c.normal,
-                                          bodies_.angular_velocity[ba],
-                                          c.is_wall() ? Vec3::Zero() : bodies_.angular_velocity[bb],
-                                          arm_a,
-                                          arm_b,
-                                          ra,
-                                          rb,
-                                          radius_eff,
-                                          c.is_wall()};
-      const contact::RollingTorques t = law.rolling_torques(pp, r, rolling);
-      c.torque_a += t.a;
-      if (!c.is_wall()) c.torque_b += t.b;
-      if (energy) energy_[k].rolling_a = t.a, energy_[k].rolling_b = t.b;
-    }
-    if (energy) {
-      energy_[k].tangential_stiffness = r.tangential_stiffness;
-      energy_[k].sliding_dissipation = r.sliding_dissipation;
-    }
+    contact::sweep(law, block, end - begin, dt, energy);
+    scatter(begin, end, block);
   };
-  // Sequential reduction in contact order: bit-identical whatever the thread count. Serially each contact is
-  // reduced right after its law, while its cache lines are at hand.
-  const auto reduce = [&](const Contact& c) {
-    const std::uint32_t ba = sphere_body_[c.sphere_a];
-    const Vec3 f = c.force_on_a();
-    bodies_.force[ba] += f;
-    bodies_.torque[ba] += c.torque_a;
-    if (!c.is_wall()) {
-      const std::uint32_t bb = sphere_body_[c.sphere_b];
-      bodies_.force[bb] -= f;
-      bodies_.torque[bb] += c.torque_b;
-    }
-  };
-  if (config_.threads > 1 && n >= kParallelContacts) {
-    parallel_for(config_.threads, n, kParallelContacts, evaluate);
-    for (const Contact& c : contacts_) reduce(c);
+  if (threads > 1) {
+    parallel_for(threads, blocks, 1, [&](std::size_t blk) {
+#ifdef _OPENMP
+      contact::LawBlock& block = law_blocks_[static_cast<std::size_t>(omp_get_thread_num())];
+#else
+      contact::LawBlock& block = law_blocks_[0];
+#endif
+      evaluate_block(blk, block);
+    });
+    reduce(0, n);
   } else {
-    for (std::size_t k = 0; k < n; ++k) {
-      evaluate(k);
-      reduce(contacts_[k]);
+    for (std::size_t blk = 0; blk < blocks; ++blk) {
+      evaluate_block(blk, law_blocks_[0]);
+      reduce(blk * contact::kLawBlock, std::min(n, (blk + 1) * contact::kLawBlock), law_blocks_[0]);
     }
   }
 }
@@ -509,7 +586,7 @@ void World::evaluate_contacts_with(const Law& law) {
 void World::account_energy(bool start) {
   const double dt = config_.time_step;
   parallel_for(config_.threads, contacts_.size(), kParallelContacts, [&](std::size_t k) {
-    const Contact& c = contacts_[k];
+    const Contact c = contacts_.get(k);
     contact::ContactEnergy& e = energy_[k];
     const std::uint32_t ba = sphere_body_[c.sphere_a];
     const Vec3& wa = bodies_.angular_velocity[ba];
@@ -985,9 +1062,9 @@ std::uint64_t World::state_hash() const {
     h.add(bodies_.orientation[b]);
     h.add(bodies_.angular_velocity[b]);
   }
-  for (const Contact& c : contacts_) {
-    h.add(static_cast<std::uint64_t>(c.sphere_a) << 32 | c.sphere_b);
-    h.add(c.tangential_overlap);
+  for (std::size_t k = 0; k < contacts_.size(); ++k) {
+    h.add(static_cast<std::uint64_t>(contacts_.id[k].sphere_a) << 32 | contacts_.id[k].sphere_b);
+    h.add(contacts_.tangential_overlap.get(k));
   }
   return h.value();
 }
@@ -1002,7 +1079,7 @@ io::Checkpoint World::checkpoint() const {
   for (std::size_t b = 0; b < bodies_.size(); ++b)
     c.bodies.push_back({bodies_.user_id[b], bodies_.position[b], bodies_.velocity[b], bodies_.orientation[b],
                         bodies_.angular_velocity[b], bodies_.rotor_momentum[b], bodies_.force[b], bodies_.torque[b]});
-  for (const Contact& k : contacts_)
+  for (const Contact& k : contacts())
     c.contacts.push_back({k.sphere_a, k.sphere_b, k.wall, k.tangential_overlap, k.normal, k.overlap, k.point,
                           k.normal_elastic, k.normal_damping, k.normal_stiffness, k.normal_damping_coefficient,
                           k.damping_mass, k.tangential, k.relative_velocity, k.torque_a, k.torque_b, k.sliding});
@@ -1014,7 +1091,7 @@ void World::restore(const WorldState& s) {
   if (!initialized_) initialize();
   bodies_ = s.bodies;
   contacts_ = s.contacts;
-  contact_keys_.clear();
+  contact_rows_valid_ = false;
   time_ = s.time;
   time_offset_ = s.time_offset;
   steps_ = s.steps;
@@ -1054,7 +1131,7 @@ void World::restore(const io::Checkpoint& j) {
     bodies_.torque[b] = s.torque;
   }
   contacts_.clear();
-  contact_keys_.clear();
+  contact_rows_valid_ = false;
   for (const io::CheckpointContact& s : j.contacts) {
     Contact c;
     c.sphere_a = s.a;

@@ -8,7 +8,9 @@
 #include "body/material.hpp"
 #include "body/wall.hpp"
 #include "contact/cell_grid.hpp"
+#include "contact/contact_set.hpp"
 #include "contact/energy.hpp"
+#include "contact/law_sweep.hpp"
 #include "contact/laws.hpp"
 #include "contact/options.hpp"
 #include "contact/wall_contact.hpp"
@@ -56,36 +58,13 @@ struct WorldConfig {
   bool track_energy = false;
 };
 
-/// One element contact (sphere-sphere or sphere-wall) with its history and this step's results.
-struct Contact {
-  // Identity: sphere_a is a global sphere index; for a wall contact sphere_b is the wall element and wall >= 0.
-  std::uint32_t sphere_a = 0;
-  std::uint32_t sphere_b = 0;
-  std::int32_t wall = -1;
-  Vec3 tangential_overlap = Vec3::Zero();  // history (spec §2.5)
-  // Results of the latest force evaluation.
-  Vec3 normal = Vec3::Zero();  // from b into a
-  double overlap = 0;
-  Vec3 point = Vec3::Zero();
-  double normal_elastic = 0;
-  double normal_damping = 0;
-  double normal_stiffness = 0;            // S_n
-  double normal_damping_coefficient = 0;  // c_n = 2 sqrt(5/6) |beta| sqrt(S_n m)
-  double damping_mass = 0;                // m of the dashpots (contact::DampingMass), share included
-  Vec3 tangential = Vec3::Zero();
-  Vec3 relative_velocity = Vec3::Zero();
-  Vec3 torque_a = Vec3::Zero();  // total torque on body a about its centre of mass
-  Vec3 torque_b = Vec3::Zero();
-  bool sliding = false;
-  bool is_wall() const { return wall >= 0; }
-  Vec3 force_on_a() const { return (normal_elastic + normal_damping) * normal + tangential; }
-};
+using contact::Contact;
 
 /// In-memory copy of everything that evolves (bodies, contacts, clock); restoring it into a World built from the
 /// same scene continues bit-identically. Cheaper than a JSON checkpoint for in-process reuse.
 struct WorldState {
   body::BodyStore bodies;
-  std::vector<Contact> contacts;
+  contact::ContactSet contacts;
   double time = 0, time_offset = 0;
   std::uint64_t steps = 0, step_offset = 0;
   // The energy account (WorldConfig::track_energy).
@@ -140,7 +119,10 @@ class World {
   const std::vector<body::Wall>& walls() const { return walls_; }
   const std::vector<body::Shape>& shapes() const { return shapes_; }
   const std::vector<body::Material>& materials() const { return materials_; }
-  const std::vector<Contact>& contacts() const { return contacts_; }
+  /// The contacts as rows (copied from the structure of arrays when first asked for after a force evaluation).
+  const std::vector<Contact>& contacts() const;
+  /// The contacts as the structure of arrays the engine keeps.
+  const contact::ContactSet& contact_set() const { return contacts_; }
   /// Body owning a global sphere index, and the sphere's index inside that body's shape.
   std::uint32_t sphere_body(std::uint32_t sphere) const { return sphere_body_[sphere]; }
   std::uint32_t sphere_local(std::uint32_t sphere) const { return sphere - body_first_sphere_[sphere_body_[sphere]]; }
@@ -181,20 +163,28 @@ class World {
   void build_neighbours();
   /// Appends the keys of the touching sphere pairs of two bodies whose bounding spheres overlap.
   void add_sphere_pairs(std::uint32_t body_i, std::uint32_t body_j);
-  /// Makes contacts_ the contacts of keys_ (and wall_hits_), in that order, carrying each continuing contact over.
+  /// Makes contacts_ the contacts of keys_ (and wall_hits_), in that order, carrying each continuing contact's
+  /// history over.
   void merge_contacts();
   void evaluate_contacts();
-  /// Normal, overlap and contact point of a sphere-sphere contact; the contact point of a wall contact.
-  void contact_geometry(Contact& c) const;
-  /// The dashpot mass of one contact by rule Rule (config.contact.damping_mass), before any sharing.
+  /// Normal, overlap, contact point and dashpot mass (rule Rule, before any sharing) of contact k.
   template <contact::DampingMass Rule>
-  double damping_mass(const Contact& c) const;
-  /// Geometry and dashpot mass of every contact, the loop instantiated for one rule.
+  void contact_geometry(std::size_t k);
+  /// The dashpot mass of contact k by rule Rule (config.contact.damping_mass), before any sharing.
   template <contact::DampingMass Rule>
-  void prepare_contacts();
-  /// Forces and torques of every contact, the loop instantiated for one law.
+  double damping_mass(std::size_t k) const;
+  /// Forces and torques of every contact: geometry (unless done), gather into blocks, the law's sweep, scatter.
   template <class Law>
-  void evaluate_contacts_with(const Law& law);
+  void evaluate_contacts_with(const Law& law, bool geometry_done);
+  /// Contacts [begin, end) into block's columns (their geometry first, by rule Rule, unless GeometryDone), and
+  /// back with the law's results (and the energy terms).
+  template <contact::DampingMass Rule, bool GeometryDone>
+  void gather(std::size_t begin, std::size_t end, contact::LawBlock& block);
+  void scatter(std::size_t begin, std::size_t end, const contact::LawBlock& block);
+  /// Adds the forces and torques of contacts [begin, end) to their bodies, in contact order: from the contact
+  /// set, or from the block that has just been swept.
+  void reduce(std::size_t begin, std::size_t end);
+  void reduce(std::size_t begin, std::size_t end, const contact::LawBlock& block);
   /// Closes the energy account of contacts_[k], which has ended, into the ended contacts' total.
   void close_energy(std::size_t k);
   /// Advances every contact's energy account to this evaluation (start: only records it).
@@ -240,18 +230,15 @@ class World {
   std::vector<std::uint32_t> wall_near_start_, wall_near_;
 
   // This step's contacts as found, in contacts_'s order: identities, and each wall contact's normal and overlap.
-  struct ContactKey {  // ordered as contacts_ is: (wall, a, b)
-    std::int32_t wall;
-    std::uint32_t sphere_a, sphere_b;
-    auto operator<=>(const ContactKey&) const = default;
-  };
-  std::vector<ContactKey> keys_;
-  std::vector<ContactKey> contact_keys_;  // those of contacts_ (rebuilt when their counts differ)
+  std::vector<contact::ContactId> keys_;
   std::vector<contact::WallHit> wall_hits_;
 
-  std::vector<Contact> contacts_;       // sphere-sphere by (a, b), then wall contacts by (wall, a, element)
-  std::vector<Contact> next_contacts_;  // scratch for the merge
-  std::vector<contact::ContactEnergy> energy_, next_energy_;  // parallel to contacts_, next_contacts_
+  contact::ContactSet contacts_;  // sphere-sphere by (a, b), then wall contacts by (wall, a, element)
+  contact::Vec3Column next_history_;  // scratch for the merge
+  std::vector<contact::LawBlock> law_blocks_;  // one per thread
+  mutable std::vector<Contact> contact_rows_;  // contacts() (valid while contact_rows_valid_)
+  mutable bool contact_rows_valid_ = false;
+  std::vector<contact::ContactEnergy> energy_, next_energy_;  // parallel to contacts_, and scratch for the merge
   contact::EnergyAccount ended_energy_;
   std::vector<double> rotation_error_;  // per body
   bool energy_primed_ = false;  // energy_ holds the powers of the evaluation before the next one

@@ -1,5 +1,5 @@
 cordem_test_binary(cordem_contact_tests
-  SOURCES wall_contact_test.cpp cell_grid_test.cpp law_test.cpp
+  SOURCES wall_contact_test.cpp cell_grid_test.cpp law_test.cpp law_sweep_test.cpp contact_set_test.cpp
   DEPS cordem_contact
   LABELS unit)
 

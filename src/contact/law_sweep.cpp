@@ -1,0 +1,127 @@
+// SPDX-License-Identifier: MIT
+// SPDX-FileCopyrightText: cordem developers
+#include "contact/law_sweep.hpp"
+
+#include <type_traits>
+
+namespace cordem::contact {
+
+namespace {
+
+template <class History, class Rolling, bool Energy>
+[[gnu::always_inline]] inline void sweep_lanes(const HertzMindlinLaw<History, Rolling>& law, LawBlock& b,
+                                               std::size_t n, double dt) {
+  const HertzMindlinRules rules = law.rules;
+  const Rolling rolling_model = law.rolling;
+  for (std::size_t j = 0; j < n; ++j) {
+    body::PairParams pair;
+    pair.effective_youngs = b.youngs[j];
+    pair.effective_shear = b.shear[j];
+    pair.damping_ratio = b.damping_ratio[j];
+    pair.static_friction = b.friction[j];
+    pair.rolling_friction = b.rolling_friction[j];
+    const Lane3 normal{b.nx[j], b.ny[j], b.nz[j]};
+    const HertzMindlinLaneInput in{normal, b.overlap[j], {b.vx[j], b.vy[j], b.vz[j]}, b.effective_radius[j],
+                                   b.effective_mass[j]};
+    Lane3 xi{b.xi_x[j], b.xi_y[j], b.xi_z[j]};
+    const HertzMindlinLaneResult r = hertz_mindlin_lane<History>(pair, in, xi, dt, rules);
+    const bool wall = b.wall[j] != 0.0;
+    const Lane3 f = (r.normal_elastic + r.normal_damping) * normal + r.tangential;  // Contact::force_on_a
+    const Lane3 arm_a{b.arm_ax[j], b.arm_ay[j], b.arm_az[j]};
+    const Lane3 arm_b{b.arm_bx[j], b.arm_by[j], b.arm_bz[j]};
+    Lane3 torque_a = cross(arm_a, f);
+    Lane3 torque_b = select(wall, Lane3{}, cross(arm_b, -f));
+    if constexpr (!std::is_same_v<Rolling, NoRolling>) {
+      const RollingLaneInput rolling{normal,
+                                     {b.omega_ax[j], b.omega_ay[j], b.omega_az[j]},
+                                     {b.omega_bx[j], b.omega_by[j], b.omega_bz[j]},
+                                     arm_a,
+                                     arm_b,
+                                     b.radius_a[j],
+                                     b.radius_b[j],
+                                     b.effective_radius[j],
+                                     wall};
+      const RollingLaneTorques t =
+          rolling_model.lane_torques(pair.rolling_friction, r.normal_elastic, r.normal_damping, rolling);
+      torque_a = torque_a + t.a;
+      torque_b = select(wall, torque_b, torque_b + t.b);
+      if constexpr (Energy) {
+        b.rolling_ax[j] = t.a.x, b.rolling_ay[j] = t.a.y, b.rolling_az[j] = t.a.z;
+        b.rolling_bx[j] = t.b.x, b.rolling_by[j] = t.b.y, b.rolling_bz[j] = t.b.z;
+      }
+    } else if constexpr (Energy) {
+      b.rolling_ax[j] = b.rolling_ay[j] = b.rolling_az[j] = 0.0;
+      b.rolling_bx[j] = b.rolling_by[j] = b.rolling_bz[j] = 0.0;
+    }
+    b.xi_x[j] = xi.x, b.xi_y[j] = xi.y, b.xi_z[j] = xi.z;
+    b.normal_elastic[j] = r.normal_elastic;
+    b.normal_damping[j] = r.normal_damping;
+    b.normal_stiffness[j] = r.normal_stiffness;
+    b.normal_damping_coefficient[j] = r.normal_damping_coefficient;
+    b.ft_x[j] = r.tangential.x, b.ft_y[j] = r.tangential.y, b.ft_z[j] = r.tangential.z;
+    b.f_x[j] = f.x, b.f_y[j] = f.y, b.f_z[j] = f.z;
+    b.torque_ax[j] = torque_a.x, b.torque_ay[j] = torque_a.y, b.torque_az[j] = torque_a.z;
+    b.torque_bx[j] = torque_b.x, b.torque_by[j] = torque_b.y, b.torque_bz[j] = torque_b.z;
+    b.sliding[j] = r.sliding ? 1.0 : 0.0;
+    if constexpr (Energy) {
+      b.tangential_stiffness[j] = r.tangential_stiffness;
+      b.sliding_dissipation[j] = r.sliding_dissipation;
+    }
+  }
+}
+
+// The law of each type that the presets name (ContactOptions{} and ContactOptions::liggghts(), with any history
+// rule and rolling model): with its rules known at compile time the loop has no selection on a per-sweep constant,
+// which GCC 12 does not vectorise. Any other combination of rules runs the same lanes with the rules read at run
+// time (scalar code, the same results).
+template <class History, class Rolling>
+constexpr HertzMindlinLaw<History, Rolling> preset_law() {
+  HertzMindlinLaw<History, Rolling> law{};
+  if constexpr (std::is_same_v<Rolling, LiggghtsRolling>) law.rules.coulomb_limit = CoulombLimit::total;
+  return law;
+}
+
+template <class History, class Rolling, bool Energy>
+[[gnu::always_inline]] inline void sweep_law(const HertzMindlinLaw<History, Rolling>& law, LawBlock& b, std::size_t n,
+                                             double dt) {
+  static constexpr HertzMindlinLaw<History, Rolling> kPreset = preset_law<History, Rolling>();
+  if (law == kPreset)
+    sweep_lanes<History, Rolling, Energy>(kPreset, b, n, dt);
+  else
+    sweep_lanes<History, Rolling, Energy>(law, b, n, dt);
+}
+
+}  // namespace
+
+// One definition per law, each compiled three times (the resolver picks one when the program loads). Clang builds
+// (the fuzz targets) and other architectures get the baseline loop only.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#define CORDEM_VECTOR_CLONES __attribute__((target_clones("avx512f", "avx2", "default"), flatten))
+#else
+#define CORDEM_VECTOR_CLONES [[gnu::flatten]]
+#endif
+
+#define CORDEM_LAW_SWEEP(History, Rolling)                                                                        \
+  template <>                                                                                                    \
+  CORDEM_VECTOR_CLONES void sweep<History, Rolling>(const HertzMindlinLaw<History, Rolling>& law, LawBlock& block, \
+                                                    std::size_t n, double dt, bool energy) {                     \
+    if (energy)                                                                                                  \
+      sweep_law<History, Rolling, true>(law, block, n, dt);                                                    \
+    else                                                                                                         \
+      sweep_law<History, Rolling, false>(law, block, n, dt);                                                   \
+  }
+
+CORDEM_LAW_SWEEP(ProjectThenAdd, EdemRolling)
+CORDEM_LAW_SWEEP(ProjectThenAdd, LiggghtsRolling)
+CORDEM_LAW_SWEEP(ProjectThenAdd, NoRolling)
+CORDEM_LAW_SWEEP(AddThenProject, EdemRolling)
+CORDEM_LAW_SWEEP(AddThenProject, LiggghtsRolling)
+CORDEM_LAW_SWEEP(AddThenProject, NoRolling)
+CORDEM_LAW_SWEEP(RotateThenAdd, EdemRolling)
+CORDEM_LAW_SWEEP(RotateThenAdd, LiggghtsRolling)
+CORDEM_LAW_SWEEP(RotateThenAdd, NoRolling)
+
+#undef CORDEM_LAW_SWEEP
+#undef CORDEM_VECTOR_CLONES
+
+}  // namespace cordem::contact

@@ -1,0 +1,53 @@
+// SPDX-License-Identifier: MIT
+// SPDX-FileCopyrightText: cordem developers
+// A sweep of a contact law over a block of contacts in structure-of-arrays form: the World gathers each contact's
+// geometry, velocities and pair parameters into the block's columns, the sweep runs the law (contact/laws.hpp) on
+// every lane with no branch per contact, and the World scatters the results. The loop is compiled for AVX-512,
+// AVX2 and baseline x86-64 and picked at load time; without FMA contraction and with IEEE division and square
+// root in every lane, the three give the same bits as the single evaluation.
+#pragma once
+
+#include "contact/laws.hpp"
+
+#include <cstddef>
+
+namespace cordem::contact {
+
+/// Contacts per block: the block's columns (about 13 KB) stay in the first-level cache between gather, sweep and
+/// scatter.
+inline constexpr std::size_t kLawBlock = 32;
+
+/// The columns of one block. Lane j is one contact; a wall contact has wall = 1 and zero for every b-side input.
+struct LawBlock {
+  template <class T = double>
+  using Column = T[kLawBlock];
+  // Inputs.
+  alignas(64) Column<> nx, ny, nz;  // unit normal from b into a
+  alignas(64) Column<> overlap;
+  alignas(64) Column<> vx, vy, vz;  // relative velocity of the contact point, a minus b
+  alignas(64) Column<> effective_radius, effective_mass;
+  // The pair's parameters (body::PairParams).
+  alignas(64) Column<> youngs, shear, damping_ratio, friction, rolling_friction;
+  // For the torques: contact point minus each centre of mass, both angular velocities, both element radii.
+  alignas(64) Column<> arm_ax, arm_ay, arm_az, arm_bx, arm_by, arm_bz;
+  alignas(64) Column<> omega_ax, omega_ay, omega_az, omega_bx, omega_by, omega_bz;
+  alignas(64) Column<> radius_a, radius_b;
+  alignas(64) Column<> wall;  // 1: wall contact, 0: sphere-sphere
+  // History, read and updated.
+  alignas(64) Column<> xi_x, xi_y, xi_z;
+  // Results.
+  alignas(64) Column<> normal_elastic, normal_damping, normal_stiffness, normal_damping_coefficient;
+  alignas(64) Column<> ft_x, ft_y, ft_z;  // tangential force on a
+  alignas(64) Column<> f_x, f_y, f_z;     // total force on a (Contact::force_on_a)
+  alignas(64) Column<> torque_ax, torque_ay, torque_az, torque_bx, torque_by, torque_bz;
+  alignas(64) Column<> sliding;  // 1 or 0
+  // Energy terms (written by the sweeps with energy = true).
+  alignas(64) Column<> tangential_stiffness, sliding_dissipation;
+  alignas(64) Column<> rolling_ax, rolling_ay, rolling_az, rolling_bx, rolling_by, rolling_bz;
+};
+
+/// Runs the law on lanes [0, n) of the block (n <= kLawBlock); energy: also write the energy terms.
+template <class History, class Rolling>
+void sweep(const HertzMindlinLaw<History, Rolling>& law, LawBlock& block, std::size_t n, double dt, bool energy);
+
+}  // namespace cordem::contact
