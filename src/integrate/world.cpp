@@ -480,19 +480,22 @@ void World::gather(std::size_t begin, std::size_t end, contact::LawBlock& b) {
 
 void World::scatter(std::size_t begin, std::size_t end, const contact::LawBlock& b) {
   contact::ContactSet& c = contacts_;
-  // One loop with every column: a loop per column would be a memmove call each, which costs more than the copy.
-  for (std::size_t k = begin, j = 0; k < end; ++k, ++j) {
-    c.tangential_overlap.x[k] = b.xi_x[j], c.tangential_overlap.y[k] = b.xi_y[j], c.tangential_overlap.z[k] = b.xi_z[j];
-    c.relative_velocity.x[k] = b.vx[j], c.relative_velocity.y[k] = b.vy[j], c.relative_velocity.z[k] = b.vz[j];
-    c.normal_elastic[k] = b.normal_elastic[j];
-    c.normal_damping[k] = b.normal_damping[j];
-    c.normal_stiffness[k] = b.normal_stiffness[j];
-    c.normal_damping_coefficient[k] = b.normal_damping_coefficient[j];
-    c.tangential.x[k] = b.ft_x[j], c.tangential.y[k] = b.ft_y[j], c.tangential.z[k] = b.ft_z[j];
-    c.torque_a.x[k] = b.torque_ax[j], c.torque_a.y[k] = b.torque_ay[j], c.torque_a.z[k] = b.torque_az[j];
-    c.torque_b.x[k] = b.torque_bx[j], c.torque_b.y[k] = b.torque_by[j], c.torque_b.z[k] = b.torque_bz[j];
-    c.sliding[k] = b.sliding[j] != 0.0;
-  }
+  const std::size_t n = end - begin;
+  // Column by column (measured faster than one loop over all columns, which interleaves 20 store streams).
+  const auto copy = [&](const double* from, std::vector<double>& to) { std::copy(from, from + n, to.begin() + begin); };
+  const auto copy3 = [&](const double* x, const double* y, const double* z, contact::Vec3Column& to) {
+    copy(x, to.x), copy(y, to.y), copy(z, to.z);
+  };
+  copy3(b.xi_x, b.xi_y, b.xi_z, c.tangential_overlap);
+  copy3(b.vx, b.vy, b.vz, c.relative_velocity);
+  copy(b.normal_elastic, c.normal_elastic);
+  copy(b.normal_damping, c.normal_damping);
+  copy(b.normal_stiffness, c.normal_stiffness);
+  copy(b.normal_damping_coefficient, c.normal_damping_coefficient);
+  copy3(b.ft_x, b.ft_y, b.ft_z, c.tangential);
+  copy3(b.torque_ax, b.torque_ay, b.torque_az, c.torque_a);
+  copy3(b.torque_bx, b.torque_by, b.torque_bz, c.torque_b);
+  for (std::size_t j = 0; j < n; ++j) c.sliding[begin + j] = b.sliding[j] != 0.0;
   if (config_.track_energy)
     for (std::size_t k = begin, j = 0; k < end; ++k, ++j) {
       contact::ContactEnergy& e = energy_[k];
