@@ -119,7 +119,8 @@ class World {
   const std::vector<body::Wall>& walls() const { return walls_; }
   const std::vector<body::Shape>& shapes() const { return shapes_; }
   const std::vector<body::Material>& materials() const { return materials_; }
-  /// The contacts as rows (copied from the structure of arrays when first asked for after a force evaluation).
+  /// The contacts as rows (copied from the structure of arrays when first asked for after a force evaluation; so
+  /// not to be called from two threads at once on one World).
   const std::vector<Contact>& contacts() const;
   /// The contacts as the structure of arrays the engine keeps.
   const contact::ContactSet& contact_set() const { return contacts_; }
