@@ -313,7 +313,7 @@ void World::close_energy(std::size_t k) {
 }
 
 template <contact::DampingMass Rule>
-double World::damping_mass(std::size_t k) const {
+[[gnu::always_inline]] inline double World::damping_mass(std::size_t k) const {
   const contact::ContactId& id = contacts_.id[k];
   const bool wall = id.wall >= 0;
   const std::uint32_t ba = sphere_body_[id.sphere_a];
@@ -348,7 +348,7 @@ double World::damping_mass(std::size_t k) const {
 }
 
 template <contact::DampingMass Rule>
-void World::contact_geometry(std::size_t k) {
+[[gnu::always_inline]] inline void World::contact_geometry(std::size_t k) {
   contact::ContactSet& c = contacts_;
   const contact::ContactId& id = c.id[k];
   const double ra = sphere_radius_[id.sphere_a];
