@@ -60,9 +60,8 @@ void BM_GrainSlideStep(benchmark::State& state) {
   const auto grain = scene::default_grain();
   const auto maize = testing::make_material(2 * 1.37e8 * 1.4, 0.4, 1164);
   const auto steel = testing::make_material(2 * 7e10 * 1.3, 0.3, 7850, "steel");
-  // The skin argument (-1: the default) comes before track_energy; a bool in its place would be read as 1 m.
   auto world = testing::make_world({maize, steel}, {0.5, 0.372, 0.0607}, {*grain}, 9.19e-7, Vec3(0, 0, -9.81), {}, 1,
-                                   true, -1, state.range(0) != 0);
+                                   {.track_energy = state.range(0) != 0});
   const double beta = 50 * kPi / 180;
   const Vec3 down(std::cos(beta), 0, -std::sin(beta)), n(std::sin(beta), 0, std::cos(beta));
   Mat3 axes;
@@ -85,7 +84,8 @@ void BM_TwoGrainsFlightStep(benchmark::State& state) {
   const bool fast_forward = state.range(0) != 0;
   const auto grain = scene::default_grain();
   const auto maize = testing::make_material(2 * 1.37e8 * 1.4, 0.4, 1164);
-  auto world = testing::make_world({maize}, {0.5, 0.372, 0.0607}, {*grain}, 9.19e-7, Vec3::Zero(), {}, 1, fast_forward);
+  auto world = testing::make_world({maize}, {0.5, 0.372, 0.0607}, {*grain}, 9.19e-7, Vec3::Zero(), {}, 1,
+                                   {.fast_forward = fast_forward});
   world.add_body(0, 0, Vec3(-1, 0, 0), Vec3(1e-3, 0, 0), Quat::Identity(), Vec3(3, -5, 8), 0);
   world.add_body(0, 0, Vec3(1, 0, 0), Vec3(-1e-3, 0, 0), Quat::Identity(), Vec3(-2, 7, 1), 1);
   world.initialize();

@@ -98,7 +98,8 @@ TEST(EnergyBudget, TwoClumpCollisionWithFrictionAndRollingFrictionClosesToRoundO
 
 TEST(EnergyBudget, TwoGrainCollisionOver42SphereGrainsWithFastForwardClosesToRoundOff) {
   const auto grain = scene::default_grain();
-  auto world = testing::make_world({kMaize}, {0.45, 0.372, 0.0607}, {*grain}, 9.19e-7, Vec3::Zero(), {}, 1, true, -1, true);
+  auto world = testing::make_world({kMaize}, {0.45, 0.372, 0.0607}, {*grain}, 9.19e-7, Vec3::Zero(), {}, 1,
+                                   {.track_energy = true});
   world.add_body(0, 0, Vec3(-0.006, 0, 0.001), Vec3(0.9, 0, 0), Quat::Identity(), Vec3(3, -5, 8), 0);
   world.add_body(0, 0, Vec3(0.006, 0, -0.001), Vec3(-0.9, 0.1, 0), Quat(Eigen::AngleAxisd(1.1, Vec3::UnitY())),
                  Vec3(-2, 7, 1), 1);

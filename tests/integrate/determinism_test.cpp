@@ -36,7 +36,7 @@ BulkRun run_bulk(int threads, int steps, bool nudge_one_velocity = false,
   auto world = testing::make_world({m, wall}, {0.5, 0.4, 0.01},
                                    {testing::sphere_shape(kRadius), testing::clump_shape(dumbbell, {kRadius, kRadius})},
                                    0.1 * body::rayleigh_time_step(kRadius, m), Vec3(0, 0, -9.81), options, threads,
-                                   true, -1, track_energy);
+                                   {.track_energy = track_energy});
   constexpr int nx = 16, ny = 16, nz = 12;
   const double spacing = 1.99 * kRadius;
   const double side = nx * spacing;

@@ -45,7 +45,8 @@ integrate::World crowded_box(double skin, int threads) {
       {m, steel}, {0.5, 0.4, 0.02},
       {testing::sphere_shape(kRadius), testing::sphere_shape(kSmall), testing::clump_shape(dumbbell, {kRadius, kRadius}),
        testing::clump_shape(triangle, {kSmall, kSmall, kRadius})},
-      0.05 * body::rayleigh_time_step(kSmall, m), Vec3(0, 0, -9.81), {}, threads, false, skin);
+      0.05 * body::rayleigh_time_step(kSmall, m), Vec3(0, 0, -9.81), {}, threads,
+      {.fast_forward = false, .neighbour_skin = skin});
   world.add_wall(wall("floor", body::PlaneWall{Vec3::Zero(), Vec3::UnitZ()}));
   world.add_wall(wall("x1", body::PlaneWall{Vec3(kBox, 0, 0), -Vec3::UnitX()}));
   world.add_wall(wall("y0", body::PlaneWall{Vec3::Zero(), Vec3::UnitY()}));

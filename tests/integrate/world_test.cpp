@@ -23,7 +23,7 @@ const body::Material kMaize = testing::make_material(3.836e8, 0.4, 1164.0, "maiz
 
 integrate::World one_sphere_world(bool fast_forward) {
   return testing::make_world({kMaize}, {0.5, 0.4, 0.0}, {testing::sphere_shape(2e-3)}, 1e-5, Vec3(0, 0, -9.81), {}, 1,
-                             fast_forward);
+                             {.fast_forward = fast_forward});
 }
 
 TEST(World, OneSphereInFreeFlightFollowsTheBallisticSolution) {

@@ -22,7 +22,7 @@ double time_step() { return 0.05 * body::rayleigh_time_step(0.0015, kGrain); }
 
 integrate::World clump_world(bool fast_forward, Vec3 gravity, bool ground) {
   auto world = testing::make_world({kGrain, testing::rigid_material(0.3)}, {0.5, 0.4, 0.02}, {asymmetric_clump()},
-                                   time_step(), gravity, {}, 1, fast_forward);
+                                   time_step(), gravity, {}, 1, {.fast_forward = fast_forward});
   if (ground) testing::add_ground(world, 1);
   return world;
 }

@@ -40,11 +40,18 @@ inline body::Shape clump_shape(const std::vector<Vec3>& centers, const std::vect
   return geometry::make_clump_template("clump", centers, radii);
 }
 
+/// The engine switches a test may set, named (make_world's last argument): positional flags let a bool be read
+/// as the neighbour skin in metres without a warning.
+struct EngineSwitches {
+  bool fast_forward = true;
+  double neighbour_skin = -1;  // WorldConfig::neighbour_skin
+  bool track_energy = false;
+};
+
 /// Builds a world with materials[0..n) and one interaction used for every material pair.
 inline integrate::World make_world(const std::vector<body::Material>& materials, const body::Interaction& interaction,
                                    std::vector<body::Shape> shapes, double dt, Vec3 gravity = Vec3::Zero(),
-                                   contact::ContactOptions options = {}, int threads = 1, bool fast_forward = true,
-                                   double neighbour_skin = -1, bool track_energy = false) {
+                                   contact::ContactOptions options = {}, int threads = 1, EngineSwitches switches = {}) {
   body::PairTable pairs(materials.size());
   for (std::size_t a = 0; a < materials.size(); ++a)
     for (std::size_t b = a; b < materials.size(); ++b)
@@ -55,9 +62,9 @@ inline integrate::World make_world(const std::vector<body::Material>& materials,
   config.gravity = gravity;
   config.contact = options;
   config.threads = threads;
-  config.fast_forward = fast_forward;
-  config.neighbour_skin = neighbour_skin;
-  config.track_energy = track_energy;
+  config.fast_forward = switches.fast_forward;
+  config.neighbour_skin = switches.neighbour_skin;
+  config.track_energy = switches.track_energy;
   return integrate::World(config, materials, pairs, std::move(shapes));
 }
 
