@@ -1,5 +1,6 @@
 cordem_module(contact
-  SOURCES options.cpp hertz_mindlin.cpp laws.cpp law_sweep.cpp contact_set.cpp cell_grid.cpp wall_contact.cpp
+  SOURCES options.cpp hertz_mindlin.cpp laws.cpp law_sweep.cpp contact_set.cpp neighbour_lists.cpp cell_grid.cpp
+          wall_contact.cpp
   DEPS cordem_body)
 # The law's sweep is written to be vectorised (contact/law_sweep.hpp): -O3 runs GCC's loop vectoriser with its
 # full cost model, and neither flag below changes a result: sqrt need not set errno (its argument is never

@@ -91,8 +91,7 @@ void World::initialize() {
   // The broad phase works on bodies: a clump's bounding sphere must fit a cell as a single sphere does.
   const double max_bound = body_bound_.empty() ? 0.0 : *std::max_element(body_bound_.begin(), body_bound_.end());
   cell_size_ = std::max(config_.cell_size, 2.0 * max_bound);
-  skin_ = config_.neighbour_skin >= 0.0 ? config_.neighbour_skin : 0.1 * smallest_sphere_radius();
-  neighbours_built_ = false;
+  neighbours_.reset(config_.neighbour_skin >= 0.0 ? config_.neighbour_skin : 0.1 * smallest_sphere_radius());
   for (std::size_t w = 0; w < walls_.size(); ++w)
     if (const auto* mesh = std::get_if<body::MeshWall>(&walls_[w].geometry))
       wall_grids_[w] = std::make_unique<contact::TriangleGrid>(*mesh->mesh, std::max(cell_size_, 1e-9));
@@ -144,75 +143,12 @@ void World::add_sphere_pairs(std::uint32_t bi, std::uint32_t bj) {
     for (std::uint32_t j : reaching_b_) push_if_touching(i, j);
 }
 
-namespace {
-// A body is trusted to be where the neighbour lists saw it while it has moved less than this fraction of skin/2;
-// the rest of the half skin covers the rounding of the distances compared (ulps of the coordinates).
-constexpr double kSkinUse = 0.9;
-}  // namespace
-
-bool World::neighbours_stale() const {
-  if (!neighbours_built_ || built_position_.size() != bodies_.size() || built_walls_ != walls_.size()) return true;
-  const double limit = 0.5 * kSkinUse * skin_;
-  const double limit2 = limit * limit;
-  // Written so that a NaN displacement counts as stale: the rebuild's grid then reports the diverged state.
-  for (std::size_t b = 0; b < bodies_.size(); ++b)
-    if (!((bodies_.position[b] - built_position_[b]).squaredNorm() < limit2)) return true;
-  return false;
-}
-
-// Why the lists cannot miss a contact. A pair (i, j) left out had |X_i - X_j| >= B_i + B_j + skin at the build
-// (X the centre of mass, B the bounding radius about it). Both bodies have since moved by less than
-// kSkinUse skin / 2, so now |X_i - X_j| > B_i + B_j + (1 - kSkinUse) skin: the bounding spheres, which hold every
-// sphere of the body whatever its orientation, do not overlap, and find_contacts() tests no sphere pair of two
-// bodies whose bounding spheres do not overlap. Likewise a body left out of a wall's list had its bounding sphere
-// grown by skin clear of the wall, so its own bounding sphere still clears it, and so does each of its spheres.
-// Rotation needs no criterion of its own for the same reason: the bounding sphere does not depend on it.
-void World::build_neighbours() {
-  const std::size_t n = bodies_.size();
-  built_position_.assign(bodies_.position.begin(), bodies_.position.end());
-  // Cells of at least the largest pair reach, 2 B_max + skin: only neighbouring cells can hold a pair.
-  grid_.build(bodies_.position, cell_size_ + skin_);
-  near_pairs_.clear();
-  grid_.for_each_candidate_pair([&](std::uint32_t bi, std::uint32_t bj) {
-    const double reach = body_bound_[bi] + body_bound_[bj] + skin_;
-    if ((bodies_.position[bi] - bodies_.position[bj]).squaredNorm() >= reach * reach) return;
-    near_pairs_.emplace_back(std::min(bi, bj), std::max(bi, bj));
-  });
-  // In (i, j) order the touching sphere pairs of spheres come out sorted: no per-step sort.
-  std::sort(near_pairs_.begin(), near_pairs_.end());
-
-  thread_local std::vector<contact::WallHit> hits;
-  wall_near_start_.assign(walls_.size() + 1, 0);
-  wall_near_.clear();
-  for (std::size_t w = 0; w < walls_.size(); ++w) {
-    // A one-sided rectangle touches only spheres in front of it, but one behind may cross to the front: the
-    // two-sided rectangle is near every sphere the one-sided one may touch within the skin.
-    const body::Wall* probe = &walls_[w];
-    body::Wall two_sided;
-    if (const auto* rect = std::get_if<body::RectangleWall>(&walls_[w].geometry); rect && !rect->two_sided) {
-      two_sided.material = walls_[w].material;
-      body::RectangleWall g = *rect;
-      g.two_sided = true;
-      two_sided.geometry = g;
-      probe = &two_sided;
-    }
-    for (std::uint32_t b = 0; b < n; ++b) {
-      hits.clear();
-      contact::sphere_wall_contacts(bodies_.position[b], body_bound_[b] + skin_, *probe, wall_grids_[w].get(), hits);
-      if (!hits.empty()) wall_near_.push_back(b);
-    }
-    wall_near_start_[w + 1] = static_cast<std::uint32_t>(wall_near_.size());
-  }
-  built_walls_ = walls_.size();
-  neighbours_built_ = true;
-  ++neighbour_builds_;
-}
-
 void World::find_contacts() {
-  if (neighbours_stale()) build_neighbours();
+  if (neighbours_.stale(bodies_.position, walls_.size()))
+    neighbours_.build(bodies_.position, body_bound_, cell_size_, walls_, wall_grids_);
   keys_.clear();
   wall_hits_.clear();
-  for (const auto& [bi, bj] : near_pairs_) {
+  for (const auto& [bi, bj] : neighbours_.body_pairs()) {
     if (bodies_.fixed[bi] && bodies_.fixed[bj]) continue;
     const double reach = body_bound_[bi] + body_bound_[bj];
     if ((bodies_.position[bi] - bodies_.position[bj]).squaredNorm() >= reach * reach) continue;
@@ -231,8 +167,7 @@ void World::find_contacts() {
   thread_local std::vector<std::pair<std::uint32_t, contact::WallHit>> body_hits;
   for (std::size_t w = 0; w < walls_.size(); ++w) {
     const contact::TriangleGrid* grid = wall_grids_[w].get();
-    for (std::uint32_t k = wall_near_start_[w]; k < wall_near_start_[w + 1]; ++k) {
-      const std::uint32_t b = wall_near_[k];
+    for (const std::uint32_t b : neighbours_.wall_bodies(w)) {
       if (bodies_.fixed[b]) continue;
       const std::uint32_t first = body_first_sphere_[b];
       const std::uint32_t count = body_sphere_count_[b];

@@ -7,11 +7,11 @@
 #include "body/body_store.hpp"
 #include "body/material.hpp"
 #include "body/wall.hpp"
-#include "contact/cell_grid.hpp"
 #include "contact/contact_set.hpp"
 #include "contact/energy.hpp"
 #include "contact/law_sweep.hpp"
 #include "contact/laws.hpp"
+#include "contact/neighbour_lists.hpp"
 #include "contact/options.hpp"
 #include "contact/wall_contact.hpp"
 #include "core/types.hpp"
@@ -131,8 +131,8 @@ class World {
   double sphere_radius(std::uint32_t sphere) const { return sphere_radius_[sphere]; }
   double cell_size() const { return cell_size_; }
   /// The skin of the neighbour lists (WorldConfig::neighbour_skin resolved), and how often they have been built.
-  double neighbour_skin() const { return skin_; }
-  std::uint64_t neighbour_builds() const { return neighbour_builds_; }
+  double neighbour_skin() const { return neighbours_.skin(); }
+  std::uint64_t neighbour_builds() const { return neighbours_.builds(); }
   double smallest_sphere_radius() const;
 
   WorldState state() const {
@@ -158,10 +158,6 @@ class World {
   void update_spheres();
   void compute_forces();
   void find_contacts();
-  /// True when a body may have moved far enough since the last build of the neighbour lists for them to miss a
-  /// contact (or the bodies or walls have changed, or a position is not finite).
-  bool neighbours_stale() const;
-  void build_neighbours();
   /// Appends the keys of the touching sphere pairs of two bodies whose bounding spheres overlap.
   void add_sphere_pairs(std::uint32_t body_i, std::uint32_t body_j);
   /// Makes contacts_ the contacts of keys_ (and wall_hits_), in that order, carrying each continuing contact's
@@ -215,20 +211,10 @@ class World {
   std::vector<double> body_bound_;  // bounding-sphere radius about the centre of mass, per body
   std::vector<std::uint32_t> body_sphere_count_;
   std::vector<char> centred_sphere_;  // 1: one sphere, at the centre of mass, of the bounding radius
-  contact::CellGrid grid_;          // over bodies (centre of mass, bounding sphere)
   double cell_size_ = 0;
   std::vector<std::uint32_t> reaching_a_, reaching_b_;  // scratch of add_sphere_pairs
 
-  // Neighbour (Verlet) lists, valid while every body is within skin/2 of built_position_: the body pairs (i < j,
-  // sorted) whose bounding spheres were closer than skin, and per wall (CSR) the bodies, in order, whose bounding
-  // sphere was closer than skin to it.
-  double skin_ = 0;
-  bool neighbours_built_ = false;
-  std::uint64_t neighbour_builds_ = 0;
-  std::size_t built_walls_ = 0;
-  std::vector<Vec3> built_position_;
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> near_pairs_;
-  std::vector<std::uint32_t> wall_near_start_, wall_near_;
+  contact::NeighbourLists neighbours_;  // the candidate body pairs and wall bodies
 
   // This step's contacts as found, in contacts_'s order: identities, and each wall contact's normal and overlap.
   std::vector<contact::ContactId> keys_;
