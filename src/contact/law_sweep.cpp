@@ -2,18 +2,52 @@
 // SPDX-FileCopyrightText: cordem developers
 #include "contact/law_sweep.hpp"
 
+#include <limits>
 #include <type_traits>
 
 namespace cordem::contact {
 
 namespace {
 
-template <class History, class Rolling, bool Energy>
+// The contact geometry and kinematics of lane j from the raw inputs, in the order World evaluated them on Vec3
+// (so the bits are those of the scalar code it replaces).
+[[gnu::always_inline]] inline void lane_kinematics(LawBlock& b, std::size_t j) {
+  const bool wall = b.wall[j] != 0.0;
+  const Lane3 xa{b.center_ax[j], b.center_ay[j], b.center_az[j]};
+  const Lane3 xb{b.center_bx[j], b.center_by[j], b.center_bz[j]};
+  const double ra = b.radius_a[j], rb = b.radius_b[j];
+  const Lane3 d = xa - xb;
+  const double dist = norm(d);
+  const Lane3 normal = select(wall, Lane3{b.nx[j], b.ny[j], b.nz[j]}, d / dist);
+  const double overlap = wall ? b.overlap[j] : ra + rb - dist;
+  const Lane3 point = xa - (ra - 0.5 * overlap) * normal;
+  const Lane3 arm_a = point - Lane3{b.com_ax[j], b.com_ay[j], b.com_az[j]};
+  const Lane3 omega_a{b.omega_ax[j], b.omega_ay[j], b.omega_az[j]};
+  const Lane3 omega_b{b.omega_bx[j], b.omega_by[j], b.omega_bz[j]};
+  const Lane3 va = Lane3{b.body_vax[j], b.body_vay[j], b.body_vaz[j]} + cross(omega_a, arm_a);
+  const Lane3 arm_b = select(wall, Lane3{}, point - Lane3{b.com_bx[j], b.com_by[j], b.com_bz[j]});
+  const Lane3 vb = select(wall, Lane3{}, Lane3{b.body_vbx[j], b.body_vby[j], b.body_vbz[j]} + cross(omega_b, arm_b));
+  const Lane3 v = va - vb;
+  constexpr double kInfinity = std::numeric_limits<double>::infinity();
+  const double ma = b.mass_a[j], mb = b.mass_b[j];
+  const double pair_mass = ma == kInfinity ? mb : (mb == kInfinity ? ma : ma * mb / (ma + mb));
+  b.nx[j] = normal.x, b.ny[j] = normal.y, b.nz[j] = normal.z;
+  b.overlap[j] = overlap;
+  b.point_x[j] = point.x, b.point_y[j] = point.y, b.point_z[j] = point.z;
+  b.arm_ax[j] = arm_a.x, b.arm_ay[j] = arm_a.y, b.arm_az[j] = arm_a.z;
+  b.arm_bx[j] = arm_b.x, b.arm_by[j] = arm_b.y, b.arm_bz[j] = arm_b.z;
+  b.vx[j] = v.x, b.vy[j] = v.y, b.vz[j] = v.z;
+  b.effective_radius[j] = wall ? ra : ra * rb / (ra + rb);
+  b.effective_mass[j] = wall ? ma : pair_mass;
+}
+
+template <class History, class Rolling, bool Kinematics, bool Energy>
 [[gnu::always_inline]] inline void sweep_lanes(const HertzMindlinLaw<History, Rolling>& law, LawBlock& b,
                                                std::size_t n, double dt) {
   const HertzMindlinRules rules = law.rules;
   const Rolling rolling_model = law.rolling;
   for (std::size_t j = 0; j < n; ++j) {
+    if constexpr (Kinematics) lane_kinematics(b, j);
     body::PairParams pair;
     pair.effective_youngs = b.youngs[j];
     pair.effective_shear = b.shear[j];
@@ -81,14 +115,14 @@ constexpr HertzMindlinLaw<History, Rolling> preset_law() {
   return law;
 }
 
-template <class History, class Rolling, bool Energy>
+template <class History, class Rolling, bool Kinematics, bool Energy>
 [[gnu::always_inline]] inline void sweep_law(const HertzMindlinLaw<History, Rolling>& law, LawBlock& b, std::size_t n,
                                              double dt) {
   static constexpr HertzMindlinLaw<History, Rolling> kPreset = preset_law<History, Rolling>();
   if (law == kPreset)
-    sweep_lanes<History, Rolling, Energy>(kPreset, b, n, dt);
+    sweep_lanes<History, Rolling, Kinematics, Energy>(kPreset, b, n, dt);
   else
-    sweep_lanes<History, Rolling, Energy>(law, b, n, dt);
+    sweep_lanes<History, Rolling, Kinematics, Energy>(law, b, n, dt);
 }
 
 }  // namespace
@@ -104,11 +138,13 @@ template <class History, class Rolling, bool Energy>
 #define CORDEM_LAW_SWEEP(History, Rolling)                                                                        \
   template <>                                                                                                    \
   CORDEM_VECTOR_CLONES void sweep<History, Rolling>(const HertzMindlinLaw<History, Rolling>& law, LawBlock& block, \
-                                                    std::size_t n, double dt, bool energy) {                     \
-    if (energy)                                                                                                  \
-      sweep_law<History, Rolling, true>(law, block, n, dt);                                                    \
+                                                    std::size_t n, double dt, bool kinematics, bool energy) {    \
+    if (kinematics)                                                                                              \
+      energy ? sweep_law<History, Rolling, true, true>(law, block, n, dt)                                        \
+             : sweep_law<History, Rolling, true, false>(law, block, n, dt);                                      \
     else                                                                                                         \
-      sweep_law<History, Rolling, false>(law, block, n, dt);                                                   \
+      energy ? sweep_law<History, Rolling, false, true>(law, block, n, dt)                                       \
+             : sweep_law<History, Rolling, false, false>(law, block, n, dt);                                     \
   }
 
 CORDEM_LAW_SWEEP(ProjectThenAdd, EdemRolling)

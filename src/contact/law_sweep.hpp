@@ -18,12 +18,22 @@ namespace cordem::contact {
 inline constexpr std::size_t kLawBlock = 32;
 
 /// The columns of one block. Lane j is one contact; a wall contact has wall = 1 and zero for every b-side input.
+/// A sweep either takes the contact's geometry and kinematics as given (normal, overlap, point, relative velocity,
+/// arms, effective radius and mass) or computes them in its lanes from the raw inputs below (kinematics = true):
+/// the sphere centres and radii, the bodies' centres of mass and velocities, and the two sides' dashpot masses,
+/// combined as m_a m_b / (m_a + m_b) (an infinite side, a fixed body, leaves the other).
 struct LawBlock {
   template <class T = double>
   using Column = T[kLawBlock];
-  // Inputs.
+  // Raw inputs of a sweep with kinematics = true (a wall contact's normal and overlap are given in nx.., overlap).
+  alignas(64) Column<> center_ax, center_ay, center_az, center_bx, center_by, center_bz;  // sphere centres
+  alignas(64) Column<> com_ax, com_ay, com_az, com_bx, com_by, com_bz;                    // bodies' centres of mass
+  alignas(64) Column<> body_vax, body_vay, body_vaz, body_vbx, body_vby, body_vbz;        // bodies' velocities
+  alignas(64) Column<> mass_a, mass_b;
+  // Inputs (outputs of a sweep with kinematics = true).
   alignas(64) Column<> nx, ny, nz;  // unit normal from b into a
   alignas(64) Column<> overlap;
+  alignas(64) Column<> point_x, point_y, point_z;
   alignas(64) Column<> vx, vy, vz;  // relative velocity of the contact point, a minus b
   alignas(64) Column<> effective_radius, effective_mass;
   // The pair's parameters (body::PairParams).
@@ -46,8 +56,10 @@ struct LawBlock {
   alignas(64) Column<> rolling_ax, rolling_ay, rolling_az, rolling_bx, rolling_by, rolling_bz;
 };
 
-/// Runs the law on lanes [0, n) of the block (n <= kLawBlock); energy: also write the energy terms.
+/// Runs the law on lanes [0, n) of the block (n <= kLawBlock); kinematics: compute the geometry and kinematics
+/// first (see LawBlock); energy: also write the energy terms.
 template <class History, class Rolling>
-void sweep(const HertzMindlinLaw<History, Rolling>& law, LawBlock& block, std::size_t n, double dt, bool energy);
+void sweep(const HertzMindlinLaw<History, Rolling>& law, LawBlock& block, std::size_t n, double dt, bool kinematics,
+           bool energy);
 
 }  // namespace cordem::contact

@@ -248,6 +248,24 @@ void World::close_energy(std::size_t k) {
 }
 
 template <contact::DampingMass Rule>
+[[gnu::always_inline]] inline double World::side_mass(std::uint32_t body, std::uint32_t sphere) const {
+  // The rules that give each side of a contact a mass, combined as m1 m2 / (m1 + m2); a fixed body is infinite.
+  if (bodies_.fixed[body]) return std::numeric_limits<double>::infinity();
+  const double r = sphere_radius_[sphere];
+  if constexpr (Rule == contact::DampingMass::element) {
+    return materials_[bodies_.material[body]].density * (4.0 / 3.0) * kPi * r * r * r;
+  } else if constexpr (Rule == contact::DampingMass::sphere_share) {
+    // Per-sphere share of the body mass (V14 alternative), by sphere volume.
+    const body::Shape& s = shapes_[bodies_.shape[body]];
+    double total = 0;
+    for (double q : s.radius) total += q * q * q;
+    return bodies_.mass[body] * r * r * r / total;
+  } else {
+    return bodies_.mass[body];
+  }
+}
+
+template <contact::DampingMass Rule>
 [[gnu::always_inline]] inline double World::damping_mass(std::size_t k) const {
   const contact::ContactId& id = contacts_.id[k];
   const bool wall = id.wall >= 0;
@@ -259,25 +277,9 @@ template <contact::DampingMass Rule>
     if (!wall) inverse += bodies_.inverse_mass_at(sphere_body_[id.sphere_b], point, normal);
     return inverse > 0.0 ? 1.0 / inverse : std::numeric_limits<double>::infinity();
   } else {
-    // The other rules give each side a mass and combine them as m1 m2 / (m1 + m2).
-    const auto side = [&](std::uint32_t body, std::uint32_t sphere) {
-      if (bodies_.fixed[body]) return std::numeric_limits<double>::infinity();
-      const double r = sphere_radius_[sphere];
-      if constexpr (Rule == contact::DampingMass::element) {
-        return materials_[bodies_.material[body]].density * (4.0 / 3.0) * kPi * r * r * r;
-      } else if constexpr (Rule == contact::DampingMass::sphere_share) {
-        // Per-sphere share of the body mass (V14 alternative), by sphere volume.
-        const body::Shape& s = shapes_[bodies_.shape[body]];
-        double total = 0;
-        for (double q : s.radius) total += q * q * q;
-        return bodies_.mass[body] * r * r * r / total;
-      } else {
-        return bodies_.mass[body];
-      }
-    };
-    const double ma = side(ba, id.sphere_a);
+    const double ma = side_mass<Rule>(ba, id.sphere_a);
     if (wall) return ma;
-    const double mb = side(sphere_body_[id.sphere_b], id.sphere_b);
+    const double mb = side_mass<Rule>(sphere_body_[id.sphere_b], id.sphere_b);
     return std::isinf(ma) ? mb : (std::isinf(mb) ? ma : ma * mb / (ma + mb));
   }
 }
@@ -398,6 +400,7 @@ void World::gather(std::size_t begin, std::size_t end, contact::LawBlock& b) {
     const Vec3& omega_a = bodies_.angular_velocity[ba];
     b.nx[j] = c.normal.x[k], b.ny[j] = c.normal.y[k], b.nz[j] = c.normal.z[k];
     b.overlap[j] = c.overlap[k];
+    b.point_x[j] = point.x(), b.point_y[j] = point.y(), b.point_z[j] = point.z();
     b.vx[j] = v.x(), b.vy[j] = v.y(), b.vz[j] = v.z();
     b.effective_radius[j] = radius_eff;
     b.effective_mass[j] = c.damping_mass[k];
@@ -413,6 +416,57 @@ void World::gather(std::size_t begin, std::size_t end, contact::LawBlock& b) {
   }
 }
 
+template <contact::DampingMass Rule>
+void World::gather_raw(std::size_t begin, std::size_t end, contact::LawBlock& b) const {
+  const contact::ContactSet& c = contacts_;
+  for (std::size_t k = begin, j = 0; k < end; ++k, ++j) {
+    const contact::ContactId& id = c.id[k];
+    const std::uint32_t ba = sphere_body_[id.sphere_a];
+    const Vec3& xa = sphere_center_[id.sphere_a];
+    const Vec3& pa = bodies_.position[ba];
+    const Vec3& va = bodies_.velocity[ba];
+    const Vec3& omega_a = bodies_.angular_velocity[ba];
+    b.center_ax[j] = xa.x(), b.center_ay[j] = xa.y(), b.center_az[j] = xa.z();
+    b.com_ax[j] = pa.x(), b.com_ay[j] = pa.y(), b.com_az[j] = pa.z();
+    b.body_vax[j] = va.x(), b.body_vay[j] = va.y(), b.body_vaz[j] = va.z();
+    b.omega_ax[j] = omega_a.x(), b.omega_ay[j] = omega_a.y(), b.omega_az[j] = omega_a.z();
+    b.radius_a[j] = sphere_radius_[id.sphere_a];
+    b.mass_a[j] = side_mass<Rule>(ba, id.sphere_a);
+    body::MaterialId mat_b;
+    if (id.wall >= 0) {
+      mat_b = walls_[static_cast<std::size_t>(id.wall)].material;
+      b.wall[j] = 1.0;
+      b.nx[j] = c.normal.x[k], b.ny[j] = c.normal.y[k], b.nz[j] = c.normal.z[k];
+      b.overlap[j] = c.overlap[k];
+      b.center_bx[j] = b.center_by[j] = b.center_bz[j] = 0.0;
+      b.com_bx[j] = b.com_by[j] = b.com_bz[j] = 0.0;
+      b.body_vbx[j] = b.body_vby[j] = b.body_vbz[j] = 0.0;
+      b.omega_bx[j] = b.omega_by[j] = b.omega_bz[j] = 0.0;
+      b.radius_b[j] = 0.0;
+      b.mass_b[j] = 0.0;
+    } else {
+      const std::uint32_t bb = sphere_body_[id.sphere_b];
+      mat_b = bodies_.material[bb];
+      const Vec3& xb = sphere_center_[id.sphere_b];
+      const Vec3& pb = bodies_.position[bb];
+      const Vec3& vb = bodies_.velocity[bb];
+      const Vec3& omega_b = bodies_.angular_velocity[bb];
+      b.wall[j] = 0.0;
+      b.nx[j] = b.ny[j] = b.nz[j] = b.overlap[j] = 0.0;
+      b.center_bx[j] = xb.x(), b.center_by[j] = xb.y(), b.center_bz[j] = xb.z();
+      b.com_bx[j] = pb.x(), b.com_by[j] = pb.y(), b.com_bz[j] = pb.z();
+      b.body_vbx[j] = vb.x(), b.body_vby[j] = vb.y(), b.body_vbz[j] = vb.z();
+      b.omega_bx[j] = omega_b.x(), b.omega_by[j] = omega_b.y(), b.omega_bz[j] = omega_b.z();
+      b.radius_b[j] = sphere_radius_[id.sphere_b];
+      b.mass_b[j] = side_mass<Rule>(bb, id.sphere_b);
+    }
+    const body::PairParams& pp = pairs_.get(bodies_.material[ba], mat_b);
+    b.youngs[j] = pp.effective_youngs, b.shear[j] = pp.effective_shear, b.damping_ratio[j] = pp.damping_ratio;
+    b.friction[j] = pp.static_friction, b.rolling_friction[j] = pp.rolling_friction;
+    b.xi_x[j] = c.tangential_overlap.x[k], b.xi_y[j] = c.tangential_overlap.y[k], b.xi_z[j] = c.tangential_overlap.z[k];
+  }
+}
+
 void World::scatter(std::size_t begin, std::size_t end, const contact::LawBlock& b) {
   contact::ContactSet& c = contacts_;
   const std::size_t n = end - begin;
@@ -422,6 +476,10 @@ void World::scatter(std::size_t begin, std::size_t end, const contact::LawBlock&
     copy(x, to.x), copy(y, to.y), copy(z, to.z);
   };
   copy3(b.xi_x, b.xi_y, b.xi_z, c.tangential_overlap);
+  copy3(b.nx, b.ny, b.nz, c.normal);
+  copy(b.overlap, c.overlap);
+  copy3(b.point_x, b.point_y, b.point_z, c.point);
+  copy(b.effective_mass, c.damping_mass);
   copy3(b.vx, b.vy, b.vz, c.relative_velocity);
   copy(b.normal_elastic, c.normal_elastic);
   copy(b.normal_damping, c.normal_damping);
@@ -487,20 +545,25 @@ void World::evaluate_contacts_with(const Law& law, bool geometry_done) {
   // One block: geometry and gather, the law's vector sweep, scatter; the block's columns stay in cache throughout.
   const auto evaluate_block = [&](std::size_t blk, contact::LawBlock& block) {
     const std::size_t begin = blk * contact::kLawBlock, end = std::min(n, begin + contact::kLawBlock);
+    // The rules with a mass per side have their geometry and kinematics computed in the sweep's vector lanes; the
+    // contact-point rules need each body's inertia along the normal, which the gather computes.
+    bool kinematics = false;
     if (geometry_done) {
       gather<DampingMass::contact_point_shared, true>(begin, end, block);
     } else {
       switch (config_.contact.damping_mass) {
-        case DampingMass::edem: gather<DampingMass::edem, false>(begin, end, block); break;
+        case DampingMass::edem: gather_raw<DampingMass::edem>(begin, end, block), kinematics = true; break;
         case DampingMass::contact_point: gather<DampingMass::contact_point, false>(begin, end, block); break;
         case DampingMass::contact_point_shared:
           gather<DampingMass::contact_point_shared, false>(begin, end, block);
           break;
-        case DampingMass::element: gather<DampingMass::element, false>(begin, end, block); break;
-        case DampingMass::sphere_share: gather<DampingMass::sphere_share, false>(begin, end, block); break;
+        case DampingMass::element: gather_raw<DampingMass::element>(begin, end, block), kinematics = true; break;
+        case DampingMass::sphere_share:
+          gather_raw<DampingMass::sphere_share>(begin, end, block), kinematics = true;
+          break;
       }
     }
-    contact::sweep(law, block, end - begin, dt, energy);
+    contact::sweep(law, block, end - begin, dt, kinematics, energy);
     scatter(begin, end, block);
   };
   if (threads > 1) {

@@ -170,6 +170,9 @@ class World {
   /// The dashpot mass of contact k by rule Rule (config.contact.damping_mass), before any sharing.
   template <contact::DampingMass Rule>
   double damping_mass(std::size_t k) const;
+  /// One side's mass of a contact, for the rules that combine two (infinite for a fixed body).
+  template <contact::DampingMass Rule>
+  double side_mass(std::uint32_t body, std::uint32_t sphere) const;
   /// Forces and torques of every contact: geometry (unless done), gather into blocks, the law's sweep, scatter.
   template <class Law>
   void evaluate_contacts_with(const Law& law, bool geometry_done);
@@ -177,6 +180,10 @@ class World {
   /// back with the law's results (and the energy terms).
   template <contact::DampingMass Rule, bool GeometryDone>
   void gather(std::size_t begin, std::size_t end, contact::LawBlock& block);
+  /// The raw inputs of contacts [begin, end) for a sweep that computes their geometry and kinematics itself (the
+  /// rules with a mass per side).
+  template <contact::DampingMass Rule>
+  void gather_raw(std::size_t begin, std::size_t end, contact::LawBlock& block) const;
   void scatter(std::size_t begin, std::size_t end, const contact::LawBlock& block);
   /// Adds the forces and torques of contacts [begin, end) to their bodies, in contact order: from the contact
   /// set, or from the block that has just been swept.

@@ -81,7 +81,7 @@ void expect_sweep_equals_single_evaluations(const Law& law, std::uint64_t seed, 
       b.wall[j] = l.wall ? 1.0 : 0.0;
       b.xi_x[j] = l.history.x(), b.xi_y[j] = l.history.y(), b.xi_z[j] = l.history.z();
     }
-    sweep(law, b, n, dt, true);
+    sweep(law, b, n, dt, false, true);
     for (std::size_t j = 0; j < n; ++j) {
       const Lane& l = lanes[j];
       SCOPED_TRACE(testing::Message() << "lane " << j << " of " << n << (l.wall ? ", wall" : "") << ", omega_a " << l.omega_a.norm());
