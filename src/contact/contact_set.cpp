@@ -23,6 +23,7 @@ void ContactSet::resize_results(std::size_t n) {
 void ContactSet::resize(std::size_t n) {
   id.resize(n);
   tangential_overlap.resize(n);
+  previous_tangential_overlap.resize(n);
   resize_results(n);
 }
 

@@ -67,6 +67,8 @@ struct Vec3Column {
 struct ContactSet {
   std::vector<ContactId> id;
   Vec3Column tangential_overlap;
+  /// The histories the latest evaluation started from (what recomputing its results needs).
+  Vec3Column previous_tangential_overlap;
   // Geometry of the latest evaluation: normal (from b into a), overlap, contact point.
   Vec3Column normal;
   std::vector<double> overlap;

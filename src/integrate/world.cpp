@@ -92,6 +92,12 @@ void World::initialize() {
   const double max_bound = body_bound_.empty() ? 0.0 : *std::max_element(body_bound_.begin(), body_bound_.end());
   cell_size_ = std::max(config_.cell_size, 2.0 * max_bound);
   neighbours_.reset(config_.neighbour_skin >= 0.0 ? config_.neighbour_skin : 0.1 * smallest_sphere_radius());
+  // Recomputing a contact's results needs only what the sweep's lanes take (the rules with a mass per side); the
+  // energy account reads them every step.
+  using contact::DampingMass;
+  const DampingMass rule = config_.contact.damping_mass;
+  results_on_request_ = config_.contact_results_on_request && !config_.track_energy &&
+                        (rule == DampingMass::edem || rule == DampingMass::element || rule == DampingMass::sphere_share);
   for (std::size_t w = 0; w < walls_.size(); ++w)
     if (const auto* mesh = std::get_if<body::MeshWall>(&walls_[w].geometry))
       wall_grids_[w] = std::make_unique<contact::TriangleGrid>(*mesh->mesh, std::max(cell_size_, 1e-9));
@@ -232,11 +238,56 @@ void World::merge_contacts() {
 
 const std::vector<Contact>& World::contacts() const {
   if (!contact_rows_valid_) {
-    contact_rows_.resize(contacts_.size());
-    for (std::size_t k = 0; k < contacts_.size(); ++k) contact_rows_[k] = contacts_.get(k);
+    if (results_kept_) {
+      contact_rows_.resize(contacts_.size());
+      for (std::size_t k = 0; k < contacts_.size(); ++k) contact_rows_[k] = contacts_.get(k);
+    } else {
+      recompute_rows();
+    }
     contact_rows_valid_ = true;
   }
   return contact_rows_;
+}
+
+void World::recompute_rows() const {
+  // The latest evaluation again, from its own inputs: the sphere centres and body positions (unchanged since),
+  // the velocities it saw and the histories it started from. The same code on the same numbers: the same bits.
+  using contact::DampingMass;
+  const std::size_t n = contacts_.size();
+  contact_rows_.resize(n);
+  thread_local contact::LawBlock block;  // about 19 KB: not on the stack
+  for (std::size_t begin = 0; begin < n; begin += contact::kLawBlock) {
+    const std::size_t end = std::min(n, begin + contact::kLawBlock);
+    switch (config_.contact.damping_mass) {
+      case DampingMass::element:
+        gather_raw<DampingMass::element>(begin, end, block, evaluated_velocity_, evaluated_angular_velocity_);
+        break;
+      case DampingMass::sphere_share:
+        gather_raw<DampingMass::sphere_share>(begin, end, block, evaluated_velocity_, evaluated_angular_velocity_);
+        break;
+      default: gather_raw<DampingMass::edem>(begin, end, block, evaluated_velocity_, evaluated_angular_velocity_);
+    }
+    std::visit([&](const auto& law) { contact::sweep(law, block, end - begin, config_.time_step, true, false); }, law_);
+    for (std::size_t k = begin, j = 0; k < end; ++k, ++j) {
+      Contact& r = contact_rows_[k];
+      const contact::ContactId& id = contacts_.id[k];
+      r.sphere_a = id.sphere_a, r.sphere_b = id.sphere_b, r.wall = id.wall;
+      r.tangential_overlap = Vec3(block.xi_x[j], block.xi_y[j], block.xi_z[j]);
+      r.normal = Vec3(block.nx[j], block.ny[j], block.nz[j]);
+      r.overlap = block.overlap[j];
+      r.point = Vec3(block.point_x[j], block.point_y[j], block.point_z[j]);
+      r.normal_elastic = block.normal_elastic[j];
+      r.normal_damping = block.normal_damping[j];
+      r.normal_stiffness = block.normal_stiffness[j];
+      r.normal_damping_coefficient = block.normal_damping_coefficient[j];
+      r.damping_mass = block.effective_mass[j];
+      r.tangential = Vec3(block.ft_x[j], block.ft_y[j], block.ft_z[j]);
+      r.relative_velocity = Vec3(block.vx[j], block.vy[j], block.vz[j]);
+      r.torque_a = Vec3(block.torque_ax[j], block.torque_ay[j], block.torque_az[j]);
+      r.torque_b = Vec3(block.torque_bx[j], block.torque_by[j], block.torque_bz[j]);
+      r.sliding = block.sliding[j] != 0.0;
+    }
+  }
 }
 
 void World::close_energy(std::size_t k) {
@@ -412,20 +463,22 @@ void World::gather(std::size_t begin, std::size_t end, contact::LawBlock& b) {
     b.omega_bx[j] = omega_b.x(), b.omega_by[j] = omega_b.y(), b.omega_bz[j] = omega_b.z();
     b.radius_a[j] = ra, b.radius_b[j] = rb;
     b.wall[j] = id.wall >= 0 ? 1.0 : 0.0;
-    b.xi_x[j] = c.tangential_overlap.x[k], b.xi_y[j] = c.tangential_overlap.y[k], b.xi_z[j] = c.tangential_overlap.z[k];
+    b.xi_x[j] = c.previous_tangential_overlap.x[k], b.xi_y[j] = c.previous_tangential_overlap.y[k],
+    b.xi_z[j] = c.previous_tangential_overlap.z[k];
   }
 }
 
 template <contact::DampingMass Rule>
-void World::gather_raw(std::size_t begin, std::size_t end, contact::LawBlock& b) const {
+void World::gather_raw(std::size_t begin, std::size_t end, contact::LawBlock& b, const std::vector<Vec3>& velocity,
+                       const std::vector<Vec3>& angular_velocity) const {
   const contact::ContactSet& c = contacts_;
   for (std::size_t k = begin, j = 0; k < end; ++k, ++j) {
     const contact::ContactId& id = c.id[k];
     const std::uint32_t ba = sphere_body_[id.sphere_a];
     const Vec3& xa = sphere_center_[id.sphere_a];
     const Vec3& pa = bodies_.position[ba];
-    const Vec3& va = bodies_.velocity[ba];
-    const Vec3& omega_a = bodies_.angular_velocity[ba];
+    const Vec3& va = velocity[ba];
+    const Vec3& omega_a = angular_velocity[ba];
     b.center_ax[j] = xa.x(), b.center_ay[j] = xa.y(), b.center_az[j] = xa.z();
     b.com_ax[j] = pa.x(), b.com_ay[j] = pa.y(), b.com_az[j] = pa.z();
     b.body_vax[j] = va.x(), b.body_vay[j] = va.y(), b.body_vaz[j] = va.z();
@@ -449,8 +502,8 @@ void World::gather_raw(std::size_t begin, std::size_t end, contact::LawBlock& b)
       mat_b = bodies_.material[bb];
       const Vec3& xb = sphere_center_[id.sphere_b];
       const Vec3& pb = bodies_.position[bb];
-      const Vec3& vb = bodies_.velocity[bb];
-      const Vec3& omega_b = bodies_.angular_velocity[bb];
+      const Vec3& vb = velocity[bb];
+      const Vec3& omega_b = angular_velocity[bb];
       b.wall[j] = 0.0;
       b.nx[j] = b.ny[j] = b.nz[j] = b.overlap[j] = 0.0;
       b.center_bx[j] = xb.x(), b.center_by[j] = xb.y(), b.center_bz[j] = xb.z();
@@ -463,7 +516,8 @@ void World::gather_raw(std::size_t begin, std::size_t end, contact::LawBlock& b)
     const body::PairParams& pp = pairs_.get(bodies_.material[ba], mat_b);
     b.youngs[j] = pp.effective_youngs, b.shear[j] = pp.effective_shear, b.damping_ratio[j] = pp.damping_ratio;
     b.friction[j] = pp.static_friction, b.rolling_friction[j] = pp.rolling_friction;
-    b.xi_x[j] = c.tangential_overlap.x[k], b.xi_y[j] = c.tangential_overlap.y[k], b.xi_z[j] = c.tangential_overlap.z[k];
+    b.xi_x[j] = c.previous_tangential_overlap.x[k], b.xi_y[j] = c.previous_tangential_overlap.y[k],
+    b.xi_z[j] = c.previous_tangential_overlap.z[k];
   }
 }
 
@@ -542,6 +596,14 @@ void World::evaluate_contacts_with(const Law& law, bool geometry_done) {
   const std::size_t blocks = (n + contact::kLawBlock - 1) / contact::kLawBlock;
   const int threads = config_.threads > 1 && n >= kParallelContacts ? config_.threads : 1;
   if (law_blocks_.size() < static_cast<std::size_t>(threads)) law_blocks_.resize(static_cast<std::size_t>(threads));
+  // The histories this evaluation starts from stay as they are (recomputing its results needs them); the updated
+  // ones are written into the other buffer.
+  std::swap(contacts_.tangential_overlap, contacts_.previous_tangential_overlap);
+  contacts_.tangential_overlap.resize(n);
+  // The parallel reduction reads the results from the set, so only the serial path may leave them unwritten.
+  results_kept_ = !results_on_request_ || threads > 1;
+  const std::vector<Vec3>& v = bodies_.velocity;
+  const std::vector<Vec3>& w = bodies_.angular_velocity;
   // One block: geometry and gather, the law's vector sweep, scatter; the block's columns stay in cache throughout.
   const auto evaluate_block = [&](std::size_t blk, contact::LawBlock& block) {
     const std::size_t begin = blk * contact::kLawBlock, end = std::min(n, begin + contact::kLawBlock);
@@ -552,19 +614,25 @@ void World::evaluate_contacts_with(const Law& law, bool geometry_done) {
       gather<DampingMass::contact_point_shared, true>(begin, end, block);
     } else {
       switch (config_.contact.damping_mass) {
-        case DampingMass::edem: gather_raw<DampingMass::edem>(begin, end, block), kinematics = true; break;
+        case DampingMass::edem: gather_raw<DampingMass::edem>(begin, end, block, v, w), kinematics = true; break;
         case DampingMass::contact_point: gather<DampingMass::contact_point, false>(begin, end, block); break;
         case DampingMass::contact_point_shared:
           gather<DampingMass::contact_point_shared, false>(begin, end, block);
           break;
-        case DampingMass::element: gather_raw<DampingMass::element>(begin, end, block), kinematics = true; break;
+        case DampingMass::element: gather_raw<DampingMass::element>(begin, end, block, v, w), kinematics = true; break;
         case DampingMass::sphere_share:
-          gather_raw<DampingMass::sphere_share>(begin, end, block), kinematics = true;
+          gather_raw<DampingMass::sphere_share>(begin, end, block, v, w), kinematics = true;
           break;
       }
     }
     contact::sweep(law, block, end - begin, dt, kinematics, energy);
-    scatter(begin, end, block);
+    if (results_kept_) {
+      scatter(begin, end, block);
+    } else {
+      contact::Vec3Column& xi = contacts_.tangential_overlap;
+      for (std::size_t k = begin, j = 0; k < end; ++k, ++j)
+        xi.x[k] = block.xi_x[j], xi.y[k] = block.xi_y[j], xi.z[k] = block.xi_z[j];
+    }
   };
   if (threads > 1) {
     parallel_for(threads, blocks, 1, [&](std::size_t blk) {
@@ -640,6 +708,10 @@ void World::compute_forces() {
     bodies_.torque[b].setZero();
   }
   find_contacts();
+  if (results_on_request_) {
+    evaluated_velocity_.assign(bodies_.velocity.begin(), bodies_.velocity.end());
+    evaluated_angular_velocity_.assign(bodies_.angular_velocity.begin(), bodies_.angular_velocity.end());
+  }
   evaluate_contacts();  // adds the contact forces and torques
 }
 
@@ -1093,6 +1165,9 @@ void World::restore(const WorldState& s) {
   bodies_ = s.bodies;
   contacts_ = s.contacts;
   contact_rows_valid_ = false;
+  results_kept_ = s.results_kept;
+  evaluated_velocity_ = s.evaluated_velocity;
+  evaluated_angular_velocity_ = s.evaluated_angular_velocity;
   time_ = s.time;
   time_offset_ = s.time_offset;
   steps_ = s.steps;
@@ -1155,6 +1230,8 @@ void World::restore(const io::Checkpoint& j) {
     c.sliding = s.sliding;
     contacts_.push_back(c);
   }
+  contacts_.previous_tangential_overlap = contacts_.tangential_overlap;
+  results_kept_ = true;  // the checkpoint holds every contact's results
   // The checkpoint format keeps no energy terms: a new account starts with the next step.
   energy_.assign(config_.track_energy ? contacts_.size() : 0, contact::ContactEnergy{});
   ended_energy_ = {};

@@ -56,6 +56,12 @@ struct WorldConfig {
   /// dissipated by each term, and the budget that closes with them. Reads the state, never changes it; off by
   /// default because it costs about 20 ns per contact and step (a quarter of a contact's force evaluation).
   bool track_energy = false;
+  /// Compute each contact's results (geometry, forces, torques, relative velocity) for contacts() only when asked
+  /// for, from the evaluation's own inputs (saved velocities and histories): the same bits as keeping them, without
+  /// writing them for every contact every step (a sixth of a bulk step). For callers that read the contacts now and
+  /// then (scene runs sample them at output times). Applies to the damping-mass rules with a mass per side and
+  /// without the energy budget; otherwise the results are kept every step.
+  bool contact_results_on_request = false;
 };
 
 using contact::Contact;
@@ -71,6 +77,9 @@ struct WorldState {
   std::vector<contact::ContactEnergy> contact_energy;
   contact::EnergyAccount ended_energy;
   std::vector<double> rotation_error;
+  // What recomputing the contacts' results needs when they are not kept (WorldConfig::contact_results_on_request).
+  bool results_kept = true;
+  std::vector<Vec3> evaluated_velocity, evaluated_angular_velocity;
 };
 
 /// The energy budget of a world (docs/energy.md). Over fixed steps total() stays constant to round-off: the
@@ -136,7 +145,9 @@ class World {
   double smallest_sphere_radius() const;
 
   WorldState state() const {
-    return {bodies_, contacts_, time_, time_offset_, steps_, step_offset_, energy_, ended_energy_, rotation_error_};
+    return {bodies_,        contacts_,      time_,         time_offset_,        steps_,
+            step_offset_,   energy_,        ended_energy_, rotation_error_,     results_kept_,
+            evaluated_velocity_, evaluated_angular_velocity_};
   }
   /// Energy records parallel to contacts() (config.track_energy; empty otherwise).
   const std::vector<contact::ContactEnergy>& contact_energy() const { return energy_; }
@@ -183,7 +194,10 @@ class World {
   /// The raw inputs of contacts [begin, end) for a sweep that computes their geometry and kinematics itself (the
   /// rules with a mass per side).
   template <contact::DampingMass Rule>
-  void gather_raw(std::size_t begin, std::size_t end, contact::LawBlock& block) const;
+  void gather_raw(std::size_t begin, std::size_t end, contact::LawBlock& block, const std::vector<Vec3>& velocity,
+                  const std::vector<Vec3>& angular_velocity) const;
+  /// The rows of contacts() from the latest evaluation's inputs (results not kept).
+  void recompute_rows() const;
   void scatter(std::size_t begin, std::size_t end, const contact::LawBlock& block);
   /// Adds the forces and torques of contacts [begin, end) to their bodies, in contact order: from the contact
   /// set, or from the block that has just been swept.
@@ -232,6 +246,11 @@ class World {
   std::vector<contact::LawBlock> law_blocks_;  // one per thread
   mutable std::vector<Contact> contact_rows_;  // contacts() (valid while contact_rows_valid_)
   mutable bool contact_rows_valid_ = false;
+  // WorldConfig::contact_results_on_request in effect; whether contacts_'s result columns hold the latest
+  // evaluation's results; the bodies' velocities that evaluation saw.
+  bool results_on_request_ = false;
+  bool results_kept_ = true;
+  std::vector<Vec3> evaluated_velocity_, evaluated_angular_velocity_;
   std::vector<contact::ContactEnergy> energy_, next_energy_;  // parallel to contacts_, and scratch for the merge
   contact::EnergyAccount ended_energy_;
   std::vector<double> rotation_error_;  // per body

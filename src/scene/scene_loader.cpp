@@ -410,6 +410,8 @@ Scene build_scene(toml::table& doc, const Context& ctx) {
   config.fast_forward = sim.boolean("fast_forward", true);
   config.exact_free_flight = sim.boolean("exact_free_flight", false);
   config.track_energy = sim.boolean("energy_budget", false);
+  // A scene run reads the contacts at its output samples only (the recorder, the frames).
+  config.contact_results_on_request = true;
   config.cell_size = sim.number("cell_size", 0.0);
   if (config.cell_size < 0) sim.fail_at(*sim.node("cell_size"), "cell_size", "must not be negative");
   scene.duration = sim.number("duration");

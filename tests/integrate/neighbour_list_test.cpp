@@ -3,13 +3,16 @@
 // The Verlet neighbour lists never miss a contact: a fast, crowded scene of spheres and spinning clumps against
 // every kind of wall finds, step by step, the same contacts in the same order (and ends in the same bits) as with
 // the lists rebuilt every step, as with a skin large enough that they are rebuilt rarely, and as a brute-force
-// search over all sphere pairs and all sphere-wall pairs.
+// search over all sphere pairs and all sphere-wall pairs. The same scene checks that contact results computed on
+// request are those kept every step.
 #include "support/world_builder.hpp"
 
 #include "contact/wall_contact.hpp"
 
 #include <gtest/gtest.h>
 
+#include <bit>
+#include <cstdint>
 #include <memory>
 #include <random>
 #include <set>
@@ -35,7 +38,7 @@ body::Wall wall(const char* name, auto geometry) {
 // Spheres and clumps at up to 1 m/s and 300 rad/s in a box: a floor and three sides of planes, the x = 0 side a
 // one-sided rectangle with three spheres starting behind it and crossing it, a two-triangle mesh shelf, a solid box
 // obstacle, and a fixed sphere and a fixed clump; gravity. Soft spheres keep the crossing of the side tame.
-integrate::World crowded_box(double skin, int threads) {
+integrate::World crowded_box(double skin, int threads, bool results_on_request = false) {
   const auto m = testing::make_material(1e7, 0.3, 1200);
   const auto steel = testing::make_material(1e8, 0.3, 7800, "steel");
   const std::vector<Vec3> dumbbell = {Vec3(-0.8 * kRadius, 0, 0), Vec3(0.8 * kRadius, 0, 0)};
@@ -46,7 +49,7 @@ integrate::World crowded_box(double skin, int threads) {
       {testing::sphere_shape(kRadius), testing::sphere_shape(kSmall), testing::clump_shape(dumbbell, {kRadius, kRadius}),
        testing::clump_shape(triangle, {kSmall, kSmall, kRadius})},
       0.05 * body::rayleigh_time_step(kSmall, m), Vec3(0, 0, -9.81), {}, threads,
-      {.fast_forward = false, .neighbour_skin = skin});
+      {.fast_forward = false, .neighbour_skin = skin, .contact_results_on_request = results_on_request});
   world.add_wall(wall("floor", body::PlaneWall{Vec3::Zero(), Vec3::UnitZ()}));
   world.add_wall(wall("x1", body::PlaneWall{Vec3(kBox, 0, 0), -Vec3::UnitX()}));
   world.add_wall(wall("y0", body::PlaneWall{Vec3::Zero(), Vec3::UnitY()}));
@@ -167,6 +170,68 @@ TEST(NeighbourList, FindsTheContactsOfARebuildEveryStepAndOfABruteForceSearch) {
   EXPECT_LT(wide.neighbour_builds(), lists.neighbour_builds());
   for (std::size_t w = 0; w < wall_contacts.size(); ++w) EXPECT_GT(wall_contacts[w], 0u) << lists.walls()[w].name;
   EXPECT_GT(checked, 280u);
+}
+
+
+std::uint64_t bits(double x) { return std::bit_cast<std::uint64_t>(x); }
+
+void expect_same_bits(const Vec3& a, const Vec3& b, const char* what, std::size_t k) {
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(bits(a[i]), bits(b[i])) << what << " of contact " << k;
+}
+
+// Results computed on request (WorldConfig::contact_results_on_request: the evaluation writes only the histories,
+// contacts() evaluates again from the saved velocities and histories) against results kept every step: every
+// field of every contact, bit for bit, at every 5th step of 2,000 of the crowded box (sliding and sticking contacts with
+// rolling friction, every wall kind), and after the state is restored into a fresh world.
+TEST(ContactResults, OnRequestAreTheBitsOfResultsKeptEveryStep) {
+  auto kept = crowded_box(-1, 1);
+  auto on_request = crowded_box(-1, 1, true);
+  integrate::WorldState saved;
+  int compared = 0, sliding = 0;
+  for (int step = 0; step < 2000; ++step) {
+    kept.step();
+    on_request.step();
+    ASSERT_EQ(kept.state_hash(), on_request.state_hash()) << "step " << step;
+    if (step == 1500) saved = on_request.state();
+    if (step % 5 != 0) continue;
+    const auto& a = kept.contacts();
+    const auto& b = on_request.contacts();
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      EXPECT_EQ(a[k].sphere_a, b[k].sphere_a);
+      EXPECT_EQ(a[k].sphere_b, b[k].sphere_b);
+      EXPECT_EQ(a[k].wall, b[k].wall);
+      expect_same_bits(a[k].tangential_overlap, b[k].tangential_overlap, "history", k);
+      expect_same_bits(a[k].normal, b[k].normal, "normal", k);
+      expect_same_bits(a[k].point, b[k].point, "point", k);
+      expect_same_bits(a[k].tangential, b[k].tangential, "tangential force", k);
+      expect_same_bits(a[k].relative_velocity, b[k].relative_velocity, "relative velocity", k);
+      expect_same_bits(a[k].torque_a, b[k].torque_a, "torque a", k);
+      expect_same_bits(a[k].torque_b, b[k].torque_b, "torque b", k);
+      EXPECT_EQ(bits(a[k].overlap), bits(b[k].overlap));
+      EXPECT_EQ(bits(a[k].normal_elastic), bits(b[k].normal_elastic));
+      EXPECT_EQ(bits(a[k].normal_damping), bits(b[k].normal_damping));
+      EXPECT_EQ(bits(a[k].normal_stiffness), bits(b[k].normal_stiffness));
+      EXPECT_EQ(bits(a[k].normal_damping_coefficient), bits(b[k].normal_damping_coefficient));
+      EXPECT_EQ(bits(a[k].damping_mass), bits(b[k].damping_mass));
+      EXPECT_EQ(a[k].sliding, b[k].sliding);
+      sliding += a[k].sliding ? 1 : 0;
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 1000);
+  EXPECT_GT(sliding, 10);
+  // The saved state brings what recomputing needs: a fresh world restored from it shows the contacts of step 1500.
+  auto restored = crowded_box(-1, 1, true);
+  restored.restore(saved);
+  auto replay = crowded_box(-1, 1);
+  for (int step = 0; step <= 1500; ++step) replay.step();
+  ASSERT_EQ(restored.contacts().size(), replay.contacts().size());
+  for (std::size_t k = 0; k < replay.contacts().size(); ++k) {
+    expect_same_bits(restored.contacts()[k].normal, replay.contacts()[k].normal, "normal after restore", k);
+    expect_same_bits(restored.contacts()[k].tangential, replay.contacts()[k].tangential, "force after restore", k);
+    expect_same_bits(restored.contacts()[k].torque_a, replay.contacts()[k].torque_a, "torque after restore", k);
+  }
 }
 
 }  // namespace

@@ -46,6 +46,7 @@ struct EngineSwitches {
   bool fast_forward = true;
   double neighbour_skin = -1;  // WorldConfig::neighbour_skin
   bool track_energy = false;
+  bool contact_results_on_request = false;  // WorldConfig::contact_results_on_request
 };
 
 /// Builds a world with materials[0..n) and one interaction used for every material pair.
@@ -65,6 +66,7 @@ inline integrate::World make_world(const std::vector<body::Material>& materials,
   config.fast_forward = switches.fast_forward;
   config.neighbour_skin = switches.neighbour_skin;
   config.track_energy = switches.track_energy;
+  config.contact_results_on_request = switches.contact_results_on_request;
   return integrate::World(config, materials, pairs, std::move(shapes));
 }
 
