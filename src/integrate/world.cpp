@@ -708,7 +708,8 @@ void World::compute_forces() {
     bodies_.torque[b].setZero();
   }
   find_contacts();
-  if (results_on_request_) {
+  // Recomputing no contact needs no velocities (a scene in free flight copies nothing).
+  if (results_on_request_ && !contacts_.empty()) {
     evaluated_velocity_.assign(bodies_.velocity.begin(), bodies_.velocity.end());
     evaluated_angular_velocity_.assign(bodies_.angular_velocity.begin(), bodies_.angular_velocity.end());
   }
