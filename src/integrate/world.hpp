@@ -128,11 +128,10 @@ class World {
   const std::vector<body::Wall>& walls() const { return walls_; }
   const std::vector<body::Shape>& shapes() const { return shapes_; }
   const std::vector<body::Material>& materials() const { return materials_; }
-  /// The contacts as rows (copied from the structure of arrays when first asked for after a force evaluation; so
-  /// not to be called from two threads at once on one World).
+  /// The contacts as rows, built when first asked for after a force evaluation: copied from the structure of
+  /// arrays, or evaluated again from the evaluation's inputs (WorldConfig::contact_results_on_request). Not to be
+  /// called from two threads at once on one World.
   const std::vector<Contact>& contacts() const;
-  /// The contacts as the structure of arrays the engine keeps.
-  const contact::ContactSet& contact_set() const { return contacts_; }
   /// Body owning a global sphere index, and the sphere's index inside that body's shape.
   std::uint32_t sphere_body(std::uint32_t sphere) const { return sphere_body_[sphere]; }
   std::uint32_t sphere_local(std::uint32_t sphere) const { return sphere - body_first_sphere_[sphere_body_[sphere]]; }
