@@ -128,8 +128,8 @@ template <class History, class Rolling, bool Kinematics, bool Energy>
 }  // namespace
 
 // One definition per law, each compiled three times (the resolver picks one when the program loads). Clang builds
-// (the fuzz targets) and other architectures get the baseline loop only.
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+// (the fuzz targets), sanitizer builds and other architectures get the baseline loop only.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(CORDEM_NO_VECTOR_CLONES)
 #define CORDEM_VECTOR_CLONES __attribute__((target_clones("avx512f", "avx2", "default"), flatten))
 #else
 #define CORDEM_VECTOR_CLONES [[gnu::flatten]]
