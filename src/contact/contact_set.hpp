@@ -63,7 +63,8 @@ struct Vec3Column {
 };
 
 /// The contacts, one column per quantity. The identities and histories are the state that carries over between
-/// steps; every other column is rewritten by each force evaluation.
+/// steps; the other columns hold the latest force evaluation's geometry and results when the World keeps them
+/// (integrate::WorldConfig::contact_results_on_request: otherwise World::contacts() evaluates them again).
 struct ContactSet {
   std::vector<ContactId> id;
   Vec3Column tangential_overlap;

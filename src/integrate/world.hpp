@@ -144,8 +144,8 @@ class World {
   double smallest_sphere_radius() const;
 
   WorldState state() const {
-    return {bodies_,        contacts_,      time_,         time_offset_,        steps_,
-            step_offset_,   energy_,        ended_energy_, rotation_error_,     results_kept_,
+    return {bodies_,        contacts_,     time_,           time_offset_,  steps_,
+            step_offset_,   energy_,       ended_energy_,   rotation_error_, results_kept_,
             evaluated_velocity_, evaluated_angular_velocity_};
   }
   /// Energy records parallel to contacts() (config.track_energy; empty otherwise).
