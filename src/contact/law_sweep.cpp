@@ -2,6 +2,7 @@
 // SPDX-FileCopyrightText: cordem developers
 #include "contact/law_sweep.hpp"
 
+#include <algorithm>
 #include <limits>
 #include <type_traits>
 
@@ -159,5 +160,27 @@ CORDEM_LAW_SWEEP(RotateThenAdd, NoRolling)
 
 #undef CORDEM_LAW_SWEEP
 #undef CORDEM_VECTOR_CLONES
+
+void store_results(const LawBlock& b, std::size_t begin, std::size_t n, ContactSet& c) {
+  // Column by column (measured faster than one loop over all columns, which interleaves 20 store streams).
+  const auto copy = [&](const double* from, std::vector<double>& to) { std::copy(from, from + n, to.begin() + begin); };
+  const auto copy3 = [&](const double* x, const double* y, const double* z, Vec3Column& to) {
+    copy(x, to.x), copy(y, to.y), copy(z, to.z);
+  };
+  copy3(b.xi_x, b.xi_y, b.xi_z, c.tangential_overlap);
+  copy3(b.nx, b.ny, b.nz, c.normal);
+  copy(b.overlap, c.overlap);
+  copy3(b.point_x, b.point_y, b.point_z, c.point);
+  copy(b.effective_mass, c.damping_mass);
+  copy3(b.vx, b.vy, b.vz, c.relative_velocity);
+  copy(b.normal_elastic, c.normal_elastic);
+  copy(b.normal_damping, c.normal_damping);
+  copy(b.normal_stiffness, c.normal_stiffness);
+  copy(b.normal_damping_coefficient, c.normal_damping_coefficient);
+  copy3(b.ft_x, b.ft_y, b.ft_z, c.tangential);
+  copy3(b.torque_ax, b.torque_ay, b.torque_az, c.torque_a);
+  copy3(b.torque_bx, b.torque_by, b.torque_bz, c.torque_b);
+  for (std::size_t j = 0; j < n; ++j) c.sliding[begin + j] = b.sliding[j] != 0.0;
+}
 
 }  // namespace cordem::contact

@@ -7,6 +7,7 @@
 // root in every lane, the three give the same bits as the single evaluation.
 #pragma once
 
+#include "contact/contact_set.hpp"
 #include "contact/laws.hpp"
 
 #include <cstddef>
@@ -61,5 +62,9 @@ struct LawBlock {
 template <class History, class Rolling>
 void sweep(const HertzMindlinLaw<History, Rolling>& law, LawBlock& block, std::size_t n, double dt, bool kinematics,
            bool energy);
+
+/// Writes lanes [0, n) of a swept block (histories, geometry, kinematics, results) into rows [begin, begin + n) of
+/// a contact set, whose identities are already in place.
+void store_results(const LawBlock& block, std::size_t begin, std::size_t n, ContactSet& to);
 
 }  // namespace cordem::contact

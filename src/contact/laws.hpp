@@ -113,10 +113,6 @@ struct HertzMindlinLaw {
                               double dt) const {
     return hertz_mindlin_step<History>(pair, in, tangential_overlap, dt, rules);
   }
-  HertzMindlinLaneResult evaluate(const body::PairParams& pair, const HertzMindlinLaneInput& in,
-                                  Lane3& tangential_overlap, double dt) const {
-    return hertz_mindlin_lane<History>(pair, in, tangential_overlap, dt, rules);
-  }
   RollingTorques rolling_torques(const body::PairParams& pair, const HertzMindlinResult& r,
                                  const RollingInput& in) const {
     return rolling.torques(pair.rolling_friction, r, in);

@@ -200,7 +200,7 @@ void World::merge_contacts() {
   const std::size_t n = keys_.size(), walls_from = n - wall_hits_.size();
   contact_rows_valid_ = false;
   // A contact that continues keeps its history; a new one starts from zero. Mostly the contacts are those of the
-  // last step: then nothing moves. Every other column is rewritten by the evaluation that follows.
+  // last step: then nothing moves. The other columns are the evaluation's to write (or to leave, results on request).
   if (contacts_.id != keys_) {
     // Both lists are in key order: one merge pass carries every continuing contact over. The energy accounts
     // travel with their contacts in the same pass; a contact that ended closes its account.
@@ -256,6 +256,9 @@ void World::recompute_rows() const {
   const std::size_t n = contacts_.size();
   contact_rows_.resize(n);
   thread_local contact::LawBlock block;  // about 19 KB: not on the stack
+  thread_local contact::ContactSet scratch;
+  scratch.resize(n);
+  scratch.id = contacts_.id;
   for (std::size_t begin = 0; begin < n; begin += contact::kLawBlock) {
     const std::size_t end = std::min(n, begin + contact::kLawBlock);
     switch (config_.contact.damping_mass) {
@@ -268,26 +271,9 @@ void World::recompute_rows() const {
       default: gather_raw<DampingMass::edem>(begin, end, block, evaluated_velocity_, evaluated_angular_velocity_);
     }
     std::visit([&](const auto& law) { contact::sweep(law, block, end - begin, config_.time_step, true, false); }, law_);
-    for (std::size_t k = begin, j = 0; k < end; ++k, ++j) {
-      Contact& r = contact_rows_[k];
-      const contact::ContactId& id = contacts_.id[k];
-      r.sphere_a = id.sphere_a, r.sphere_b = id.sphere_b, r.wall = id.wall;
-      r.tangential_overlap = Vec3(block.xi_x[j], block.xi_y[j], block.xi_z[j]);
-      r.normal = Vec3(block.nx[j], block.ny[j], block.nz[j]);
-      r.overlap = block.overlap[j];
-      r.point = Vec3(block.point_x[j], block.point_y[j], block.point_z[j]);
-      r.normal_elastic = block.normal_elastic[j];
-      r.normal_damping = block.normal_damping[j];
-      r.normal_stiffness = block.normal_stiffness[j];
-      r.normal_damping_coefficient = block.normal_damping_coefficient[j];
-      r.damping_mass = block.effective_mass[j];
-      r.tangential = Vec3(block.ft_x[j], block.ft_y[j], block.ft_z[j]);
-      r.relative_velocity = Vec3(block.vx[j], block.vy[j], block.vz[j]);
-      r.torque_a = Vec3(block.torque_ax[j], block.torque_ay[j], block.torque_az[j]);
-      r.torque_b = Vec3(block.torque_bx[j], block.torque_by[j], block.torque_bz[j]);
-      r.sliding = block.sliding[j] != 0.0;
-    }
+    contact::store_results(block, begin, end - begin, scratch);
   }
+  for (std::size_t k = 0; k < n; ++k) contact_rows_[k] = scratch.get(k);
 }
 
 void World::close_energy(std::size_t k) {
@@ -318,21 +304,14 @@ template <contact::DampingMass Rule>
 
 template <contact::DampingMass Rule>
 [[gnu::always_inline]] inline double World::damping_mass(std::size_t k) const {
+  // The rules with a mass per side combine theirs in the sweep's lanes (contact/law_sweep.cpp).
+  static_assert(Rule == contact::DampingMass::contact_point || Rule == contact::DampingMass::contact_point_shared);
+  // 1/m = sum over both bodies of 1/M + (r x n)^T I^-1 (r x n); a wall or fixed body adds nothing.
   const contact::ContactId& id = contacts_.id[k];
-  const bool wall = id.wall >= 0;
-  const std::uint32_t ba = sphere_body_[id.sphere_a];
-  if constexpr (Rule == contact::DampingMass::contact_point || Rule == contact::DampingMass::contact_point_shared) {
-    // 1/m = sum over both bodies of 1/M + (r x n)^T I^-1 (r x n); a wall or fixed body adds nothing.
-    const Vec3 point = contacts_.point.get(k), normal = contacts_.normal.get(k);
-    double inverse = bodies_.inverse_mass_at(ba, point, normal);
-    if (!wall) inverse += bodies_.inverse_mass_at(sphere_body_[id.sphere_b], point, normal);
-    return inverse > 0.0 ? 1.0 / inverse : std::numeric_limits<double>::infinity();
-  } else {
-    const double ma = side_mass<Rule>(ba, id.sphere_a);
-    if (wall) return ma;
-    const double mb = side_mass<Rule>(sphere_body_[id.sphere_b], id.sphere_b);
-    return std::isinf(ma) ? mb : (std::isinf(mb) ? ma : ma * mb / (ma + mb));
-  }
+  const Vec3 point = contacts_.point.get(k), normal = contacts_.normal.get(k);
+  double inverse = bodies_.inverse_mass_at(sphere_body_[id.sphere_a], point, normal);
+  if (id.wall < 0) inverse += bodies_.inverse_mass_at(sphere_body_[id.sphere_b], point, normal);
+  return inverse > 0.0 ? 1.0 / inverse : std::numeric_limits<double>::infinity();
 }
 
 template <contact::DampingMass Rule>
@@ -400,34 +379,29 @@ void World::share_damping_mass() {
 
 void World::evaluate_contacts() {
   contact_rows_valid_ = false;
-  // The geometry pass is compiled once per damping-mass rule. Only the shared rule needs every contact's
-  // geometry before any law runs; the others fill it block by block, right before the law.
-  using contact::DampingMass;
-  const std::size_t n = contacts_.size();
-  const auto with_law = [&](bool geometry_done) {
-    std::visit([&](const auto& law) { evaluate_contacts_with(law, geometry_done); }, law_);
-  };
-  switch (config_.contact.damping_mass) {
-    case DampingMass::contact_point_shared:
-      parallel_for(config_.threads, (n + contact::kLawBlock - 1) / contact::kLawBlock, kParallelContacts / contact::kLawBlock,
-                   [&](std::size_t blk) {
-                     for (std::size_t k = blk * contact::kLawBlock; k < std::min(n, (blk + 1) * contact::kLawBlock); ++k)
-                       contact_geometry<DampingMass::contact_point_shared>(k);
-                   });
-      share_damping_mass();
-      return with_law(true);
-    default: return with_law(false);
+  // Only the shared dashpot mass needs every contact's geometry (and stiffness) before any law runs; the other rules
+  // get theirs block by block, right before the law.
+  if (config_.contact.damping_mass == contact::DampingMass::contact_point_shared) {
+    const std::size_t n = contacts_.size();
+    parallel_for(config_.threads, (n + contact::kLawBlock - 1) / contact::kLawBlock, kParallelContacts / contact::kLawBlock,
+                 [&](std::size_t blk) {
+                   for (std::size_t k = blk * contact::kLawBlock; k < std::min(n, (blk + 1) * contact::kLawBlock); ++k)
+                     contact_geometry<contact::DampingMass::contact_point_shared>(k);
+                 });
+    share_damping_mass();
   }
+  std::visit([&](const auto& law) { evaluate_contacts_with(law); }, law_);
 }
 
-template <contact::DampingMass Rule, bool GeometryDone>
+template <contact::DampingMass Rule>
 void World::gather(std::size_t begin, std::size_t end, contact::LawBlock& b) {
   contact::ContactSet& c = contacts_;
   for (std::size_t k = begin, j = 0; k < end; ++k, ++j) {
     const contact::ContactId& id = c.id[k];
     const std::uint32_t ba = sphere_body_[id.sphere_a];
     const double ra = sphere_radius_[id.sphere_a];
-    if constexpr (!GeometryDone) contact_geometry<Rule>(k);
+    // The shared rule's geometry and masses were computed for all contacts first (evaluate_contacts).
+    if constexpr (Rule != contact::DampingMass::contact_point_shared) contact_geometry<Rule>(k);
     const Vec3 point = c.point.get(k);
     const Vec3 arm_a = point - bodies_.position[ba];
     const Vec3 va = bodies_.velocity[ba] + bodies_.angular_velocity[ba].cross(arm_a);
@@ -522,27 +496,7 @@ void World::gather_raw(std::size_t begin, std::size_t end, contact::LawBlock& b,
 }
 
 void World::scatter(std::size_t begin, std::size_t end, const contact::LawBlock& b) {
-  contact::ContactSet& c = contacts_;
-  const std::size_t n = end - begin;
-  // Column by column (measured faster than one loop over all columns, which interleaves 20 store streams).
-  const auto copy = [&](const double* from, std::vector<double>& to) { std::copy(from, from + n, to.begin() + begin); };
-  const auto copy3 = [&](const double* x, const double* y, const double* z, contact::Vec3Column& to) {
-    copy(x, to.x), copy(y, to.y), copy(z, to.z);
-  };
-  copy3(b.xi_x, b.xi_y, b.xi_z, c.tangential_overlap);
-  copy3(b.nx, b.ny, b.nz, c.normal);
-  copy(b.overlap, c.overlap);
-  copy3(b.point_x, b.point_y, b.point_z, c.point);
-  copy(b.effective_mass, c.damping_mass);
-  copy3(b.vx, b.vy, b.vz, c.relative_velocity);
-  copy(b.normal_elastic, c.normal_elastic);
-  copy(b.normal_damping, c.normal_damping);
-  copy(b.normal_stiffness, c.normal_stiffness);
-  copy(b.normal_damping_coefficient, c.normal_damping_coefficient);
-  copy3(b.ft_x, b.ft_y, b.ft_z, c.tangential);
-  copy3(b.torque_ax, b.torque_ay, b.torque_az, c.torque_a);
-  copy3(b.torque_bx, b.torque_by, b.torque_bz, c.torque_b);
-  for (std::size_t j = 0; j < n; ++j) c.sliding[begin + j] = b.sliding[j] != 0.0;
+  contact::store_results(b, begin, end - begin, contacts_);
   if (config_.track_energy)
     for (std::size_t k = begin, j = 0; k < end; ++k, ++j) {
       contact::ContactEnergy& e = energy_[k];
@@ -588,7 +542,7 @@ void World::reduce(std::size_t begin, std::size_t end, const contact::LawBlock& 
 }
 
 template <class Law>
-void World::evaluate_contacts_with(const Law& law, bool geometry_done) {
+void World::evaluate_contacts_with(const Law& law) {
   using contact::DampingMass;
   const double dt = config_.time_step;
   const bool energy = config_.track_energy;
@@ -609,21 +563,17 @@ void World::evaluate_contacts_with(const Law& law, bool geometry_done) {
     const std::size_t begin = blk * contact::kLawBlock, end = std::min(n, begin + contact::kLawBlock);
     // The rules with a mass per side have their geometry and kinematics computed in the sweep's vector lanes; the
     // contact-point rules need each body's inertia along the normal, which the gather computes.
-    bool kinematics = false;
-    if (geometry_done) {
-      gather<DampingMass::contact_point_shared, true>(begin, end, block);
-    } else {
-      switch (config_.contact.damping_mass) {
-        case DampingMass::edem: gather_raw<DampingMass::edem>(begin, end, block, v, w), kinematics = true; break;
-        case DampingMass::contact_point: gather<DampingMass::contact_point, false>(begin, end, block); break;
-        case DampingMass::contact_point_shared:
-          gather<DampingMass::contact_point_shared, false>(begin, end, block);
-          break;
-        case DampingMass::element: gather_raw<DampingMass::element>(begin, end, block, v, w), kinematics = true; break;
-        case DampingMass::sphere_share:
-          gather_raw<DampingMass::sphere_share>(begin, end, block, v, w), kinematics = true;
-          break;
-      }
+    bool kinematics = true;
+    switch (config_.contact.damping_mass) {
+      case DampingMass::edem: gather_raw<DampingMass::edem>(begin, end, block, v, w); break;
+      case DampingMass::element: gather_raw<DampingMass::element>(begin, end, block, v, w); break;
+      case DampingMass::sphere_share: gather_raw<DampingMass::sphere_share>(begin, end, block, v, w); break;
+      case DampingMass::contact_point:
+        gather<DampingMass::contact_point>(begin, end, block), kinematics = false;
+        break;
+      case DampingMass::contact_point_shared:
+        gather<DampingMass::contact_point_shared>(begin, end, block), kinematics = false;
+        break;
     }
     contact::sweep(law, block, end - begin, dt, kinematics, energy);
     if (results_kept_) {

@@ -174,21 +174,21 @@ class World {
   /// history over.
   void merge_contacts();
   void evaluate_contacts();
-  /// Normal, overlap, contact point and dashpot mass (rule Rule, before any sharing) of contact k.
+  /// Normal, overlap, contact point and dashpot mass (contact-point rule Rule, before any sharing) of contact k.
   template <contact::DampingMass Rule>
   void contact_geometry(std::size_t k);
-  /// The dashpot mass of contact k by rule Rule (config.contact.damping_mass), before any sharing.
+  /// The dashpot mass of contact k by a contact-point rule Rule, before any sharing.
   template <contact::DampingMass Rule>
   double damping_mass(std::size_t k) const;
   /// One side's mass of a contact, for the rules that combine two (infinite for a fixed body).
   template <contact::DampingMass Rule>
   double side_mass(std::uint32_t body, std::uint32_t sphere) const;
-  /// Forces and torques of every contact: geometry (unless done), gather into blocks, the law's sweep, scatter.
+  /// Forces and torques of every contact: gather into blocks, the law's sweep, scatter, reduction.
   template <class Law>
-  void evaluate_contacts_with(const Law& law, bool geometry_done);
-  /// Contacts [begin, end) into block's columns (their geometry first, by rule Rule, unless GeometryDone), and
-  /// back with the law's results (and the energy terms).
-  template <contact::DampingMass Rule, bool GeometryDone>
+  void evaluate_contacts_with(const Law& law);
+  /// Contacts [begin, end) into block's columns with their geometry and dashpot mass by contact-point rule Rule
+  /// (computed here, or for the shared rule already); scatter puts the law's results (and energy terms) back.
+  template <contact::DampingMass Rule>
   void gather(std::size_t begin, std::size_t end, contact::LawBlock& block);
   /// The raw inputs of contacts [begin, end) for a sweep that computes their geometry and kinematics itself (the
   /// rules with a mass per side).
