@@ -54,7 +54,14 @@ World::World(WorldConfig config, std::vector<body::Material> materials, body::Pa
       law_(contact::make_law(config_.contact)),
       materials_(std::move(materials)),
       pairs_(std::move(pairs)),
-      shapes_(std::move(shapes)) {}
+      shapes_(std::move(shapes)) {
+  // sum r^3 over each shape's spheres, in sphere order: the sphere-share dashpot mass divides by it per contact.
+  for (const body::Shape& shape : shapes_) {
+    double total = 0;
+    for (double q : shape.radius) total += q * q * q;
+    shape_cubed_radii_.push_back(total);
+  }
+}
 
 std::size_t World::add_body(body::TemplateId shape, body::MaterialId material, const Vec3& position,
                             const Vec3& velocity, const Quat& orientation, const Vec3& angular_velocity,
@@ -293,10 +300,7 @@ template <contact::DampingMass Rule>
     return materials_[bodies_.material[body]].density * (4.0 / 3.0) * kPi * r * r * r;
   } else if constexpr (Rule == contact::DampingMass::sphere_share) {
     // Per-sphere share of the body mass (V14 alternative), by sphere volume.
-    const body::Shape& s = shapes_[bodies_.shape[body]];
-    double total = 0;
-    for (double q : s.radius) total += q * q * q;
-    return bodies_.mass[body] * r * r * r / total;
+    return bodies_.mass[body] * r * r * r / shape_cubed_radii_[bodies_.shape[body]];
   } else {
     return bodies_.mass[body];
   }

@@ -219,6 +219,7 @@ class World {
   std::vector<body::Material> materials_;
   body::PairTable pairs_;
   std::vector<body::Shape> shapes_;
+  std::vector<double> shape_cubed_radii_;  // per shape, sum of r^3 over its spheres (sphere-share dashpot mass)
   body::BodyStore bodies_;
   std::vector<body::Wall> walls_;
   std::vector<std::unique_ptr<contact::TriangleGrid>> wall_grids_;
