@@ -18,7 +18,9 @@ namespace cordem::contact {
 /// scatter.
 inline constexpr std::size_t kLawBlock = 32;
 
-/// The columns of one block. Lane j is one contact; a wall contact has wall = 1 and zero for every b-side input.
+/// The columns of one block. Lane j is one contact; a wall contact has wall = 1, and a sweep selects, never
+/// computes with, its b-side inputs (and a sphere pair's given normal and overlap), which a gather may leave as
+/// they were.
 /// A sweep either takes the contact's geometry and kinematics as given (normal, overlap, point, relative velocity,
 /// arms, effective radius and mass) or computes them in its lanes from the raw inputs below (kinematics = true):
 /// the sphere centres and radii, the bodies' centres of mass and velocities, and the two sides' dashpot masses,
@@ -39,6 +41,7 @@ struct LawBlock {
   alignas(64) Column<> effective_radius, effective_mass;
   // The pair's parameters (body::PairParams).
   alignas(64) Column<> youngs, shear, damping_ratio, friction, rolling_friction;
+  Column<const body::PairParams*> pair_of_lane = {};  // whose parameters each lane holds (set_pair)
   // For the torques: contact point minus each centre of mass, both angular velocities, both element radii.
   alignas(64) Column<> arm_ax, arm_ay, arm_az, arm_bx, arm_by, arm_bz;
   alignas(64) Column<> omega_ax, omega_ay, omega_az, omega_bx, omega_by, omega_bz;
@@ -56,6 +59,15 @@ struct LawBlock {
   alignas(64) Column<> tangential_stiffness, sliding_dissipation;
   alignas(64) Column<> rolling_ax, rolling_ay, rolling_az, rolling_bx, rolling_by, rolling_bz;
 };
+
+/// Puts a pair's parameters into lane j. A block mostly sees one pair, so a lane that holds them already (the
+/// same table entry: a World's table does not change) is left as it is.
+inline void set_pair(LawBlock& b, std::size_t j, const body::PairParams& pair) {
+  if (b.pair_of_lane[j] == &pair) return;
+  b.pair_of_lane[j] = &pair;
+  b.youngs[j] = pair.effective_youngs, b.shear[j] = pair.effective_shear, b.damping_ratio[j] = pair.damping_ratio;
+  b.friction[j] = pair.static_friction, b.rolling_friction[j] = pair.rolling_friction;
+}
 
 /// Runs the law on lanes [0, n) of the block (n <= kLawBlock); kinematics: compute the geometry and kinematics
 /// first (see LawBlock); energy: also write the energy terms.

@@ -119,7 +119,15 @@ Quat richardson_rotate(const Quat& q, const Vec3& angular_momentum, const Vec3& 
 Quat rotate_by(const Quat& q, const Vec3& angular_velocity, double dt) {
   const double angle = angular_velocity.norm() * dt;
   if (angle == 0.0) return q;
-  const Quat r(Eigen::AngleAxisd(angle, angular_velocity.normalized()));
+  // Eigen's Quaternion(AngleAxis) (w = cos(angle/2), vec = sin(angle/2) axis) with the library call skipped where
+  // its correctly rounded values are known: below 2^-27, sin(x) = x (x^3/6 < half an ulp of x) and cos(x) = 1
+  // (x^2/2 < half an ulp below 1), which glibc returns too (tested). Most spheres in a packing turn that slowly.
+  const double half = 0.5 * angle;
+  constexpr double kSinIsX = 0x1p-27;
+  double sin_half = half, cos_half = 1.0;
+  if (!(std::abs(half) < kSinIsX)) sin_half = std::sin(half), cos_half = std::cos(half);
+  const Vec3 vec = sin_half * angular_velocity.normalized();
+  const Quat r(cos_half, vec.x(), vec.y(), vec.z());
   return (r * q).normalized();
 }
 

@@ -6,6 +6,7 @@
 #include "core/hash.hpp"
 #include "integrate/invariants.hpp"
 #include "integrate/rotation.hpp"
+#include "integrate/sphere_rotation.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -425,7 +426,6 @@ void World::gather(std::size_t begin, std::size_t end, contact::LawBlock& b) {
       vb = bodies_.velocity[bb] + omega_b.cross(arm_b);
     }
     const Vec3 v = va - vb;
-    const body::PairParams& pp = pairs_.get(bodies_.material[ba], mat_b);
     const Vec3& omega_a = bodies_.angular_velocity[ba];
     b.nx[j] = c.normal.x[k], b.ny[j] = c.normal.y[k], b.nz[j] = c.normal.z[k];
     b.overlap[j] = c.overlap[k];
@@ -433,8 +433,7 @@ void World::gather(std::size_t begin, std::size_t end, contact::LawBlock& b) {
     b.vx[j] = v.x(), b.vy[j] = v.y(), b.vz[j] = v.z();
     b.effective_radius[j] = radius_eff;
     b.effective_mass[j] = c.damping_mass[k];
-    b.youngs[j] = pp.effective_youngs, b.shear[j] = pp.effective_shear, b.damping_ratio[j] = pp.damping_ratio;
-    b.friction[j] = pp.static_friction, b.rolling_friction[j] = pp.rolling_friction;
+    contact::set_pair(b, j, pairs_.get(bodies_.material[ba], mat_b));
     b.arm_ax[j] = arm_a.x(), b.arm_ay[j] = arm_a.y(), b.arm_az[j] = arm_a.z();
     b.arm_bx[j] = arm_b.x(), b.arm_by[j] = arm_b.y(), b.arm_bz[j] = arm_b.z();
     b.omega_ax[j] = omega_a.x(), b.omega_ay[j] = omega_a.y(), b.omega_az[j] = omega_a.z();
@@ -469,12 +468,6 @@ void World::gather_raw(std::size_t begin, std::size_t end, contact::LawBlock& b,
       b.wall[j] = 1.0;
       b.nx[j] = c.normal.x[k], b.ny[j] = c.normal.y[k], b.nz[j] = c.normal.z[k];
       b.overlap[j] = c.overlap[k];
-      b.center_bx[j] = b.center_by[j] = b.center_bz[j] = 0.0;
-      b.com_bx[j] = b.com_by[j] = b.com_bz[j] = 0.0;
-      b.body_vbx[j] = b.body_vby[j] = b.body_vbz[j] = 0.0;
-      b.omega_bx[j] = b.omega_by[j] = b.omega_bz[j] = 0.0;
-      b.radius_b[j] = 0.0;
-      b.mass_b[j] = 0.0;
     } else {
       const std::uint32_t bb = sphere_body_[id.sphere_b];
       mat_b = bodies_.material[bb];
@@ -483,7 +476,6 @@ void World::gather_raw(std::size_t begin, std::size_t end, contact::LawBlock& b,
       const Vec3& vb = velocity[bb];
       const Vec3& omega_b = angular_velocity[bb];
       b.wall[j] = 0.0;
-      b.nx[j] = b.ny[j] = b.nz[j] = b.overlap[j] = 0.0;
       b.center_bx[j] = xb.x(), b.center_by[j] = xb.y(), b.center_bz[j] = xb.z();
       b.com_bx[j] = pb.x(), b.com_by[j] = pb.y(), b.com_bz[j] = pb.z();
       b.body_vbx[j] = vb.x(), b.body_vby[j] = vb.y(), b.body_vbz[j] = vb.z();
@@ -491,9 +483,7 @@ void World::gather_raw(std::size_t begin, std::size_t end, contact::LawBlock& b,
       b.radius_b[j] = sphere_radius_[id.sphere_b];
       b.mass_b[j] = side_mass<Rule>(bb, id.sphere_b);
     }
-    const body::PairParams& pp = pairs_.get(bodies_.material[ba], mat_b);
-    b.youngs[j] = pp.effective_youngs, b.shear[j] = pp.effective_shear, b.damping_ratio[j] = pp.damping_ratio;
-    b.friction[j] = pp.static_friction, b.rolling_friction[j] = pp.rolling_friction;
+    contact::set_pair(b, j, pairs_.get(bodies_.material[ba], mat_b));
     b.xi_x[j] = c.previous_tangential_overlap.x[k], b.xi_y[j] = c.previous_tangential_overlap.y[k],
     b.xi_z[j] = c.previous_tangential_overlap.z[k];
   }
@@ -670,7 +660,7 @@ void World::compute_forces() {
   evaluate_contacts();  // adds the contact forces and torques
 }
 
-void World::first_half(std::size_t b) {
+void World::first_half(std::size_t b, bool rotate_sphere) {
   const double dt = config_.time_step;
   const double inv_m = 1.0 / bodies_.mass[b];
   bodies_.velocity[b] += (0.5 * dt * inv_m) * bodies_.force[b];
@@ -679,7 +669,7 @@ void World::first_half(std::size_t b) {
   if (shapes_[bodies_.shape[b]].radius.size() == 1) {
     // Isotropic inertia: no gyroscopic term; orientation only matters for output (spec §4.4).
     bodies_.angular_velocity[b] += (0.5 * dt / inertia.x()) * bodies_.torque[b];
-    bodies_.orientation[b] = rotate_by(bodies_.orientation[b], bodies_.angular_velocity[b], dt);
+    if (rotate_sphere) bodies_.orientation[b] = rotate_by(bodies_.orientation[b], bodies_.angular_velocity[b], dt);
     return;
   }
   if (config_.clump_integrator == contact::ClumpIntegrator::no_squish) {
@@ -728,11 +718,25 @@ void World::second_half(std::size_t b) {
   }
 }
 
+void World::rotate_turning_spheres() {
+  free_spheres_.clear();
+  for (std::uint32_t b = 0; b < bodies_.size(); ++b)
+    if (!bodies_.fixed[b] && body_sphere_count_[b] == 1) free_spheres_.push_back(b);
+  // Each sphere's step is its own: chunks in any order and on any thread give the same bits.
+  const std::size_t n = free_spheres_.size(), chunks = (n + kParallelBodies - 1) / kParallelBodies;
+  parallel_for(config_.threads, chunks, 2, [&](std::size_t c) {
+    const std::size_t begin = c * kParallelBodies;
+    rotate_spheres(bodies_.orientation.data(), bodies_.angular_velocity.data(), free_spheres_.data() + begin,
+                   std::min(kParallelBodies, n - begin), config_.time_step);
+  });
+}
+
 void World::step() {
   if (!initialized_) initialize();
   parallel_for(config_.threads, bodies_.size(), kParallelBodies, [&](std::size_t b) {
-    if (!bodies_.fixed[b]) first_half(b);
+    if (!bodies_.fixed[b]) first_half(b, false);
   });
+  rotate_turning_spheres();
   update_spheres();
   compute_forces();
   parallel_for(config_.threads, bodies_.size(), kParallelBodies, [&](std::size_t b) {

@@ -4,11 +4,14 @@
 // bookkeeping (V14), conservation laws and inclines against closed-form answers.
 #include "body/material.hpp"
 #include "integrate/rotation.hpp"
+#include "integrate/sphere_rotation.hpp"
 #include "support/world_builder.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
+#include <vector>
 
 namespace cordem {
 namespace {
@@ -198,6 +201,59 @@ TEST(Incline, FlatClumpSlidesAtTheAnalyticSpeed) {
   const double v = speed_after(shape, mu, beta, s, x);
   const double b = beta * kPi / 180;
   EXPECT_NEAR(v, std::sqrt(2 * 9.81 * x * (std::sin(b) - mu * std::cos(b))), 0.01 * v);
+}
+
+// A single sphere's orientation step is Eigen's angle-axis rotation; the step skips the sine and cosine where their
+// correctly rounded values are x and 1. Both the premise (this libm's values) and the step's bits are checked.
+TEST(SphereRotation, TinyHalfAnglesHaveSineXAndCosineOne) {
+  for (double x = 0x1p-27; x > 1e-300; x *= 0.73) {
+    const double below = std::nextafter(x, 0.0);
+    EXPECT_EQ(std::sin(below), below) << below;
+    EXPECT_EQ(std::cos(below), 1.0) << below;
+    EXPECT_EQ(std::sin(-below), -below) << below;
+  }
+}
+
+TEST(SphereRotation, IsEigensAngleAxisRotationBitForBit) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0), exponent(-20.0, 3.0);
+  int slow = 0;
+  for (int i = 0; i < 200000; ++i) {
+    const Vec3 omega = Vec3(unit(rng), unit(rng), unit(rng)) * std::pow(10.0, exponent(rng));
+    const Quat q = Quat(unit(rng), unit(rng), unit(rng), unit(rng)).normalized();
+    const double dt = 1e-6 * (1.5 + unit(rng));
+    const double angle = omega.norm() * dt;
+    slow += 0.5 * angle >= 0x1p-27;
+    const Quat expected = (Quat(Eigen::AngleAxisd(angle, omega.normalized())) * q).normalized();
+    const Quat got = integrate::rotate_by(q, omega, dt);
+    ASSERT_EQ(got.coeffs(), expected.coeffs()) << "omega " << omega.transpose() << " dt " << dt;
+  }
+  EXPECT_GT(slow, 10000);  // both branches taken
+  EXPECT_LT(slow, 190000);
+}
+
+TEST(SphereRotation, ManySpheresAtOnceGiveTheBitsOfOneAtATime) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0), exponent(-20.0, 4.0);
+  const std::size_t n = 3001;  // not a multiple of the lane block
+  std::vector<Quat> q(n), expected(n);
+  std::vector<Vec3> omega(n);
+  std::vector<std::uint32_t> listed;
+  const double dt = 9.7e-7;
+  for (std::size_t b = 0; b < n; ++b) {
+    q[b] = Quat(unit(rng), unit(rng), unit(rng), unit(rng)).normalized();
+    omega[b] = Vec3(unit(rng), unit(rng), unit(rng)) * std::pow(10.0, exponent(rng));
+    if (b % 17 == 0) omega[b].setZero();
+    if (b % 5 == 3) omega[b].y() = 0.0;
+    expected[b] = q[b];
+    if (b % 7 != 0) {  // every seventh body is not listed and must stay as it is
+      listed.push_back(static_cast<std::uint32_t>(b));
+      expected[b] = integrate::rotate_by(q[b], omega[b], dt);
+    }
+  }
+  integrate::rotate_spheres(q.data(), omega.data(), listed.data(), listed.size(), dt);
+  for (std::size_t b = 0; b < n; ++b)
+    ASSERT_EQ(q[b].coeffs(), expected[b].coeffs()) << "body " << b << " omega " << omega[b].transpose();
 }
 
 }  // namespace

@@ -1,0 +1,83 @@
+// SPDX-License-Identifier: MIT
+// SPDX-FileCopyrightText: cordem developers
+#include "integrate/sphere_rotation.hpp"
+
+#include "integrate/rotation.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace cordem::integrate {
+
+namespace {
+
+constexpr std::size_t kLanes = 32;
+
+// rotate_by's sine and cosine are exactly x and 1 below this half angle (rotation.cpp); a lane above it, and
+// only such a lane, calls the library.
+constexpr double kSinIsX = 0x1p-27;
+
+struct SphereLanes {
+  alignas(64) double wx[kLanes], wy[kLanes], wz[kLanes];
+  alignas(64) double qx[kLanes], qy[kLanes], qz[kLanes], qw[kLanes];
+  alignas(64) double slow[kLanes];
+};
+
+// Lanes [0, n): the arithmetic of rotate_by (Eigen's expressions as SSE2 evaluates them: a 3-vector's squared norm
+// as (x^2 + y^2) + z^2, a quaternion's as (x^2 + z^2) + (y^2 + w^2), the quaternion product of Eigen's SSE kernel,
+// normalisation by division by the square root) for the lanes whose sine is x; the others are marked slow.
+[[gnu::always_inline]] inline void rotate_lanes(SphereLanes& l, std::size_t n, double dt) {
+  for (std::size_t j = 0; j < n; ++j) {
+    const double wx = l.wx[j], wy = l.wy[j], wz = l.wz[j];
+    const double squared = (wx * wx + wy * wy) + wz * wz;
+    const double length = std::sqrt(squared);
+    const double angle = length * dt;
+    const double half = 0.5 * angle;
+    const bool turns = angle != 0.0;
+    l.slow[j] = turns && !(std::abs(half) < kSinIsX) ? 1.0 : 0.0;
+    // r = (1, half * axis): axis = omega / |omega| (angle != 0, so |omega| > 0 where the lane is used).
+    const double rw = 1.0, rx = half * (wx / length), ry = half * (wy / length), rz = half * (wz / length);
+    const double bx = l.qx[j], by = l.qy[j], bz = l.qz[j], bw = l.qw[j];
+    const double px = (rw * bx + ry * bz) - (rz * by - rx * bw);
+    const double py = (rw * by + ry * bw) + (rz * bx - rx * bz);
+    const double pz = (rw * bz - ry * bx) + (rz * bw + rx * by);
+    const double pw = (rw * bw - ry * by) - (rz * bz + rx * bx);
+    const double norm2 = (px * px + pz * pz) + (py * py + pw * pw);
+    const double scale = std::sqrt(norm2);
+    const bool positive = norm2 > 0.0;
+    l.qx[j] = turns ? (positive ? px / scale : px) : bx;
+    l.qy[j] = turns ? (positive ? py / scale : py) : by;
+    l.qz[j] = turns ? (positive ? pz / scale : pz) : bz;
+    l.qw[j] = turns ? (positive ? pw / scale : pw) : bw;
+  }
+}
+
+}  // namespace
+
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(CORDEM_NO_VECTOR_CLONES)
+__attribute__((target_clones("avx512f", "avx2", "default")))
+#endif
+void rotate_spheres(Quat* orientation, const Vec3* angular_velocity, const std::uint32_t* bodies, std::size_t count,
+                    double dt) {
+  SphereLanes l;
+  for (std::size_t begin = 0; begin < count; begin += kLanes) {
+    const std::size_t n = std::min(kLanes, count - begin);
+    const std::uint32_t* block = bodies + begin;
+    for (std::size_t j = 0; j < n; ++j) {
+      const Vec3& w = angular_velocity[block[j]];
+      const Quat& q = orientation[block[j]];
+      l.wx[j] = w.x(), l.wy[j] = w.y(), l.wz[j] = w.z();
+      l.qx[j] = q.x(), l.qy[j] = q.y(), l.qz[j] = q.z(), l.qw[j] = q.w();
+    }
+    rotate_lanes(l, n, dt);
+    for (std::size_t j = 0; j < n; ++j) {
+      Quat& q = orientation[block[j]];
+      if (l.slow[j] != 0.0)
+        q = rotate_by(q, angular_velocity[block[j]], dt);
+      else
+        q = Quat(l.qw[j], l.qx[j], l.qy[j], l.qz[j]);
+    }
+  }
+}
+
+}  // namespace cordem::integrate
