@@ -2,8 +2,6 @@
 // SPDX-FileCopyrightText: cordem developers
 #include "integrate/sphere_rotation.hpp"
 
-#include "integrate/rotation.hpp"
-
 #include <algorithm>
 #include <cmath>
 
@@ -20,23 +18,40 @@ constexpr double kSinIsX = 0x1p-27;
 struct SphereLanes {
   alignas(64) double wx[kLanes], wy[kLanes], wz[kLanes];
   alignas(64) double qx[kLanes], qy[kLanes], qz[kLanes], qw[kLanes];
-  alignas(64) double slow[kLanes];
+  alignas(64) double angle[kLanes], sin_half[kLanes], cos_half[kLanes];
 };
 
-// Lanes [0, n): the arithmetic of rotate_by (Eigen's expressions as SSE2 evaluates them: a 3-vector's squared norm
-// as (x^2 + y^2) + z^2, a quaternion's as (x^2 + z^2) + (y^2 + w^2), the quaternion product of Eigen's SSE kernel,
-// normalisation by division by the square root) for the lanes whose sine is x; the others are marked slow.
-[[gnu::always_inline]] inline void rotate_lanes(SphereLanes& l, std::size_t n, double dt) {
+// The arithmetic of rotate_by in lanes [0, n), with Eigen's expressions as SSE2 evaluates them: a 3-vector's
+// squared norm as (x^2 + y^2) + z^2, a quaternion's as (x^2 + z^2) + (y^2 + w^2), the quaternion product of
+// Eigen's SSE kernel, normalisation by division by the square root.
+[[gnu::always_inline]] inline double length_of(const SphereLanes& l, std::size_t j) {
+  return std::sqrt((l.wx[j] * l.wx[j] + l.wy[j] * l.wy[j]) + l.wz[j] * l.wz[j]);
+}
+
+[[gnu::always_inline]] inline void angles(SphereLanes& l, std::size_t n, double dt) {
+  for (std::size_t j = 0; j < n; ++j) l.angle[j] = length_of(l, j) * dt;
+}
+
+// Scalar: the library call, only where it is needed.
+void sines(SphereLanes& l, std::size_t n) {
   for (std::size_t j = 0; j < n; ++j) {
-    const double wx = l.wx[j], wy = l.wy[j], wz = l.wz[j];
-    const double squared = (wx * wx + wy * wy) + wz * wz;
-    const double length = std::sqrt(squared);
-    const double angle = length * dt;
-    const double half = 0.5 * angle;
-    const bool turns = angle != 0.0;
-    l.slow[j] = turns && !(std::abs(half) < kSinIsX) ? 1.0 : 0.0;
-    // r = (1, half * axis): axis = omega / |omega| (angle != 0, so |omega| > 0 where the lane is used).
-    const double rw = 1.0, rx = half * (wx / length), ry = half * (wy / length), rz = half * (wz / length);
+    const double half = 0.5 * l.angle[j];
+    if (std::abs(half) < kSinIsX) {
+      l.sin_half[j] = half, l.cos_half[j] = 1.0;
+    } else {
+      l.sin_half[j] = std::sin(half), l.cos_half[j] = std::cos(half);
+    }
+  }
+}
+
+[[gnu::always_inline]] inline void rotate_lanes(SphereLanes& l, std::size_t n) {
+  for (std::size_t j = 0; j < n; ++j) {
+    const double length = length_of(l, j);
+    const bool turns = l.angle[j] != 0.0;  // rotate_by leaves q as it is where the angle is 0
+    // r = (cos, sin * axis), axis = omega / |omega| (|omega| > 0 where the lane is used).
+    const double s = l.sin_half[j];
+    const double rw = l.cos_half[j], rx = s * (l.wx[j] / length), ry = s * (l.wy[j] / length),
+                 rz = s * (l.wz[j] / length);
     const double bx = l.qx[j], by = l.qy[j], bz = l.qz[j], bw = l.qw[j];
     const double px = (rw * bx + ry * bz) - (rz * by - rx * bw);
     const double py = (rw * by + ry * bw) + (rz * bx - rx * bz);
@@ -69,14 +84,10 @@ void rotate_spheres(Quat* orientation, const Vec3* angular_velocity, const std::
       l.wx[j] = w.x(), l.wy[j] = w.y(), l.wz[j] = w.z();
       l.qx[j] = q.x(), l.qy[j] = q.y(), l.qz[j] = q.z(), l.qw[j] = q.w();
     }
-    rotate_lanes(l, n, dt);
-    for (std::size_t j = 0; j < n; ++j) {
-      Quat& q = orientation[block[j]];
-      if (l.slow[j] != 0.0)
-        q = rotate_by(q, angular_velocity[block[j]], dt);
-      else
-        q = Quat(l.qw[j], l.qx[j], l.qy[j], l.qz[j]);
-    }
+    angles(l, n, dt);
+    sines(l, n);
+    rotate_lanes(l, n);
+    for (std::size_t j = 0; j < n; ++j) orientation[block[j]] = Quat(l.qw[j], l.qx[j], l.qy[j], l.qz[j]);
   }
 }
 

@@ -501,38 +501,56 @@ void World::scatter(std::size_t begin, std::size_t end, const contact::LawBlock&
     }
 }
 
-void World::reduce(std::size_t begin, std::size_t end) {
-  // Sequential in contact order: bit-identical whatever the thread count.
+template <class ContactLoads>
+void World::add_contact_loads(std::size_t begin, std::size_t end, const ContactLoads& loads) {
+  // Sequential in contact order: bit-identical whatever the thread count. Contacts come ordered by their a side,
+  // and a contact's two bodies differ, so the a body's sums stay in registers over its run of contacts: the same
+  // additions in the same order as adding to memory each time, without waiting for each store.
   const contact::ContactSet& c = contacts_;
-  for (std::size_t k = begin; k < end; ++k) {
+  constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+  std::uint32_t run = kNone;
+  Vec3 force_a = Vec3::Zero(), torque_a = Vec3::Zero();
+  for (std::size_t k = begin, j = 0; k < end; ++k, ++j) {
     const contact::ContactId& id = c.id[k];
     const std::uint32_t ba = sphere_body_[id.sphere_a];
-    const Vec3 f = (c.normal_elastic[k] + c.normal_damping[k]) * c.normal.get(k) + c.tangential.get(k);  // force_on_a
-    bodies_.force[ba] += f;
-    bodies_.torque[ba] += c.torque_a.get(k);
+    if (ba != run) {
+      if (run != kNone) bodies_.force[run] = force_a, bodies_.torque[run] = torque_a;
+      run = ba, force_a = bodies_.force[ba], torque_a = bodies_.torque[ba];
+    }
+    const Vec3 f = loads.force_on_a(k, j);
+    force_a += f;
+    torque_a += loads.torque_a(k, j);
     if (id.wall < 0) {
       const std::uint32_t bb = sphere_body_[id.sphere_b];
       bodies_.force[bb] -= f;
-      bodies_.torque[bb] += c.torque_b.get(k);
+      bodies_.torque[bb] += loads.torque_b(k, j);
     }
   }
+  if (run != kNone) bodies_.force[run] = force_a, bodies_.torque[run] = torque_a;
+}
+
+void World::reduce(std::size_t begin, std::size_t end) {
+  struct FromSet {
+    const contact::ContactSet& c;
+    Vec3 force_on_a(std::size_t k, std::size_t) const {
+      return (c.normal_elastic[k] + c.normal_damping[k]) * c.normal.get(k) + c.tangential.get(k);
+    }
+    Vec3 torque_a(std::size_t k, std::size_t) const { return c.torque_a.get(k); }
+    Vec3 torque_b(std::size_t k, std::size_t) const { return c.torque_b.get(k); }
+  };
+  add_contact_loads(begin, end, FromSet{contacts_});
 }
 
 void World::reduce(std::size_t begin, std::size_t end, const contact::LawBlock& b) {
-  // The same sums as reduce(begin, end), from the block's columns while they are in cache; the sweep's force is
-  // the same expression (Contact::force_on_a), so the bits are those of the other path.
-  for (std::size_t k = begin, j = 0; k < end; ++k, ++j) {
-    const contact::ContactId& id = contacts_.id[k];
-    const std::uint32_t ba = sphere_body_[id.sphere_a];
-    const Vec3 f(b.f_x[j], b.f_y[j], b.f_z[j]);
-    bodies_.force[ba] += f;
-    bodies_.torque[ba] += Vec3(b.torque_ax[j], b.torque_ay[j], b.torque_az[j]);
-    if (id.wall < 0) {
-      const std::uint32_t bb = sphere_body_[id.sphere_b];
-      bodies_.force[bb] -= f;
-      bodies_.torque[bb] += Vec3(b.torque_bx[j], b.torque_by[j], b.torque_bz[j]);
-    }
-  }
+  // The same sums from the block's columns while they are in cache; the sweep's force is the same expression
+  // (Contact::force_on_a), so the bits are those of the other path.
+  struct FromBlock {
+    const contact::LawBlock& b;
+    Vec3 force_on_a(std::size_t, std::size_t j) const { return {b.f_x[j], b.f_y[j], b.f_z[j]}; }
+    Vec3 torque_a(std::size_t, std::size_t j) const { return {b.torque_ax[j], b.torque_ay[j], b.torque_az[j]}; }
+    Vec3 torque_b(std::size_t, std::size_t j) const { return {b.torque_bx[j], b.torque_by[j], b.torque_bz[j]}; }
+  };
+  add_contact_loads(begin, end, FromBlock{b});
 }
 
 template <class Law>
