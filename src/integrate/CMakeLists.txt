@@ -1,5 +1,5 @@
 cordem_module(integrate
-  SOURCES rotation.cpp sphere_rotation.cpp world.cpp invariants.cpp
+  SOURCES rotation.cpp sphere_steps.cpp world.cpp invariants.cpp
   DEPS cordem_contact cordem_io $<$<BOOL:${CORDEM_OPENMP}>:OpenMP::OpenMP_CXX>)
 if(CORDEM_VALIDATE)
   # PUBLIC: tests and callers see the same setting as the World::step that checks invariants.
@@ -11,11 +11,11 @@ endif()
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   set_source_files_properties(world.cpp PROPERTIES COMPILE_OPTIONS "--param=inline-unit-growth=400")
 endif()
-# The spheres' orientation step is written to be vectorised, like the law's sweep (src/contact/CMakeLists.txt):
+# The spheres' steps are written to be vectorised, like the law's sweep (src/contact/CMakeLists.txt):
 # the same flags, which change no result, and the baseline loop only under the sanitizers.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT CORDEM_SANITIZE)
-  set_source_files_properties(sphere_rotation.cpp PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math")
+  set_source_files_properties(sphere_steps.cpp PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math")
 endif()
 if(CORDEM_SANITIZE)
-  set_source_files_properties(sphere_rotation.cpp PROPERTIES COMPILE_DEFINITIONS CORDEM_NO_VECTOR_CLONES)
+  set_source_files_properties(sphere_steps.cpp PROPERTIES COMPILE_DEFINITIONS CORDEM_NO_VECTOR_CLONES)
 endif()

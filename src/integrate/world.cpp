@@ -6,7 +6,7 @@
 #include "core/hash.hpp"
 #include "integrate/invariants.hpp"
 #include "integrate/rotation.hpp"
-#include "integrate/sphere_rotation.hpp"
+#include "integrate/sphere_steps.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -678,7 +678,7 @@ void World::compute_forces() {
   evaluate_contacts();  // adds the contact forces and torques
 }
 
-void World::first_half(std::size_t b, bool rotate_sphere) {
+void World::first_half(std::size_t b) {
   const double dt = config_.time_step;
   const double inv_m = 1.0 / bodies_.mass[b];
   bodies_.velocity[b] += (0.5 * dt * inv_m) * bodies_.force[b];
@@ -687,7 +687,7 @@ void World::first_half(std::size_t b, bool rotate_sphere) {
   if (shapes_[bodies_.shape[b]].radius.size() == 1) {
     // Isotropic inertia: no gyroscopic term; orientation only matters for output (spec §4.4).
     bodies_.angular_velocity[b] += (0.5 * dt / inertia.x()) * bodies_.torque[b];
-    if (rotate_sphere) bodies_.orientation[b] = rotate_by(bodies_.orientation[b], bodies_.angular_velocity[b], dt);
+    bodies_.orientation[b] = rotate_by(bodies_.orientation[b], bodies_.angular_velocity[b], dt);
     return;
   }
   if (config_.clump_integrator == contact::ClumpIntegrator::no_squish) {
@@ -736,30 +736,38 @@ void World::second_half(std::size_t b) {
   }
 }
 
-void World::rotate_turning_spheres() {
+void World::list_moving_bodies() {
   free_spheres_.clear();
+  other_moving_bodies_.clear();
   for (std::uint32_t b = 0; b < bodies_.size(); ++b)
-    if (!bodies_.fixed[b] && body_sphere_count_[b] == 1) free_spheres_.push_back(b);
-  // Each sphere's step is its own: chunks in any order and on any thread give the same bits.
+    if (!bodies_.fixed[b]) (body_sphere_count_[b] == 1 ? free_spheres_ : other_moving_bodies_).push_back(b);
+}
+
+template <class SphereStep, class BodyStep>
+void World::half_step(const SphereStep& spheres, const BodyStep& body) {
+  parallel_for(config_.threads, other_moving_bodies_.size(), kParallelBodies,
+               [&](std::size_t i) { body(other_moving_bodies_[i]); });
+  // Each body's step is its own: chunks in any order and on any thread give the same bits.
+  const integrate::SphereColumns columns{bodies_.position.data(),         bodies_.velocity.data(),
+                                         bodies_.angular_velocity.data(), bodies_.orientation.data(),
+                                         bodies_.force.data(),            bodies_.torque.data(),
+                                         bodies_.mass.data(),             bodies_.principal_inertia.data()};
   const std::size_t n = free_spheres_.size(), chunks = (n + kParallelBodies - 1) / kParallelBodies;
   parallel_for(config_.threads, chunks, 2, [&](std::size_t c) {
     const std::size_t begin = c * kParallelBodies;
-    rotate_spheres(bodies_.orientation.data(), bodies_.angular_velocity.data(), free_spheres_.data() + begin,
-                   std::min(kParallelBodies, n - begin), config_.time_step);
+    spheres(columns, free_spheres_.data() + begin, std::min(kParallelBodies, n - begin), config_.time_step);
   });
 }
 
 void World::step() {
   if (!initialized_) initialize();
-  parallel_for(config_.threads, bodies_.size(), kParallelBodies, [&](std::size_t b) {
-    if (!bodies_.fixed[b]) first_half(b, false);
-  });
-  rotate_turning_spheres();
+  // Free single spheres take their steps in vector lanes (sphere_steps.hpp), the same arithmetic as first_half and
+  // second_half.
+  list_moving_bodies();
+  half_step(sphere_first_half, [&](std::uint32_t b) { first_half(b); });
   update_spheres();
   compute_forces();
-  parallel_for(config_.threads, bodies_.size(), kParallelBodies, [&](std::size_t b) {
-    if (!bodies_.fixed[b]) second_half(b);
-  });
+  half_step(sphere_second_half, [&](std::uint32_t b) { second_half(b); });
   if (config_.track_energy) {
     account_energy(!energy_primed_);
     energy_primed_ = true;

@@ -213,11 +213,13 @@ class World {
   /// Steps (<= max_steps) over which no contact can start, or 0 when fast-forwarding is not worth it.
   std::uint64_t free_flight_steps(std::uint64_t max_steps) const;
   void fast_forward(std::uint64_t steps);
-  /// rotate_sphere = false: a single sphere's orientation is left to rotate_turning_spheres().
-  void first_half(std::size_t body, bool rotate_sphere = true);
+  void first_half(std::size_t body);
   void second_half(std::size_t body);
-  /// The orientation step of every free single sphere, in vector lanes (integrate/sphere_rotation.hpp).
-  void rotate_turning_spheres();
+  /// The bodies that move, free single spheres apart (they step in vector lanes, integrate/sphere_steps.hpp).
+  void list_moving_bodies();
+  /// One half step of every moving body: the spheres' in lanes, each other body's by body_step.
+  template <class SphereStep, class BodyStep>
+  void half_step(const SphereStep& spheres, const BodyStep& body_step);
 
   WorldConfig config_;
   contact::ContactLaw law_;  // config_.contact as a law, chosen once
@@ -236,7 +238,7 @@ class World {
   std::vector<std::uint32_t> body_first_sphere_;
   std::vector<double> body_bound_;  // bounding-sphere radius about the centre of mass, per body
   std::vector<std::uint32_t> body_sphere_count_;
-  std::vector<std::uint32_t> free_spheres_;  // scratch of rotate_turning_spheres()
+  std::vector<std::uint32_t> free_spheres_, other_moving_bodies_;  // list_moving_bodies()
   std::vector<char> centred_sphere_;  // 1: one sphere, at the centre of mass, of the bounding radius
   double cell_size_ = 0;
   std::vector<std::uint32_t> reaching_a_, reaching_b_;  // scratch of add_sphere_pairs

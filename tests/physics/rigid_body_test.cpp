@@ -4,7 +4,7 @@
 // bookkeeping (V14), conservation laws and inclines against closed-form answers.
 #include "body/material.hpp"
 #include "integrate/rotation.hpp"
-#include "integrate/sphere_rotation.hpp"
+#include "integrate/sphere_steps.hpp"
 #include "support/world_builder.hpp"
 
 #include <gtest/gtest.h>
@@ -254,6 +254,47 @@ TEST(SphereRotation, ManySpheresAtOnceGiveTheBitsOfOneAtATime) {
   integrate::rotate_spheres(q.data(), omega.data(), listed.data(), listed.size(), dt);
   for (std::size_t b = 0; b < n; ++b)
     ASSERT_EQ(q[b].coeffs(), expected[b].coeffs()) << "body " << b << " omega " << omega[b].transpose();
+}
+
+TEST(SphereSteps, LanesGiveTheBitsOfTheStepsOnVec3) {
+  // World::first_half and second_half for a single sphere, written on Vec3 as there.
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0), exponent(-6.0, 2.0);
+  const std::size_t n = 77;
+  const double dt = 9.7e-7;
+  std::vector<Vec3> x(n), v(n), w(n), f(n), t(n), inertia(n);
+  std::vector<Quat> q(n);
+  std::vector<double> m(n);
+  std::vector<std::uint32_t> all(n);
+  for (std::size_t b = 0; b < n; ++b) {
+    x[b] = Vec3(unit(rng), unit(rng), unit(rng)), v[b] = Vec3(unit(rng), unit(rng), unit(rng));
+    w[b] = Vec3(unit(rng), unit(rng), unit(rng)) * std::pow(10.0, exponent(rng));
+    f[b] = Vec3(unit(rng), unit(rng), unit(rng)) * 1e-3, t[b] = Vec3(unit(rng), unit(rng), unit(rng)) * 1e-9;
+    m[b] = 1e-4 * (1.5 + unit(rng)), inertia[b] = Vec3::Constant(1e-11 * (1.5 + unit(rng)));
+    q[b] = Quat(unit(rng), unit(rng), unit(rng), unit(rng)).normalized();
+    all[b] = static_cast<std::uint32_t>(b);
+  }
+  auto xe = x, ve = v, we = w;
+  auto qe = q;
+  for (std::size_t b = 0; b < n; ++b) {
+    const double inv_m = 1.0 / m[b];
+    ve[b] += (0.5 * dt * inv_m) * f[b];
+    xe[b] += dt * ve[b];
+    we[b] += (0.5 * dt / inertia[b].x()) * t[b];
+    qe[b] = integrate::rotate_by(qe[b], we[b], dt);
+    ve[b] += (0.5 * dt / m[b]) * f[b];
+    we[b] += (0.5 * dt / inertia[b].x()) * t[b];
+  }
+  const integrate::SphereColumns columns{x.data(), v.data(), w.data(), q.data(),
+                                         f.data(), t.data(), m.data(), inertia.data()};
+  integrate::sphere_first_half(columns, all.data(), n, dt);
+  integrate::sphere_second_half(columns, all.data(), n, dt);
+  for (std::size_t b = 0; b < n; ++b) {
+    ASSERT_EQ(x[b], xe[b]) << b;
+    ASSERT_EQ(v[b], ve[b]) << b;
+    ASSERT_EQ(w[b], we[b]) << b;
+    ASSERT_EQ(q[b].coeffs(), qe[b].coeffs()) << b;
+  }
 }
 
 }  // namespace

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // SPDX-FileCopyrightText: cordem developers
-#include "integrate/sphere_rotation.hpp"
+#include "integrate/sphere_steps.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -68,6 +68,27 @@ void sines(SphereLanes& l, std::size_t n) {
 }
 
 }  // namespace
+
+// The kicks and the drift are World::first_half's and second_half's expressions on Vec3 (the lanes would cost a
+// transposition of 17 values per sphere for four divisions saved).
+void sphere_first_half(const SphereColumns& s, const std::uint32_t* bodies, std::size_t count, double dt) {
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::uint32_t b = bodies[i];
+    const double inv_m = 1.0 / s.mass[b];
+    s.velocity[b] += (0.5 * dt * inv_m) * s.force[b];
+    s.position[b] += dt * s.velocity[b];
+    s.angular_velocity[b] += (0.5 * dt / s.principal_inertia[b].x()) * s.torque[b];
+  }
+  rotate_spheres(s.orientation, s.angular_velocity, bodies, count, dt);
+}
+
+void sphere_second_half(const SphereColumns& s, const std::uint32_t* bodies, std::size_t count, double dt) {
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::uint32_t b = bodies[i];
+    s.velocity[b] += (0.5 * dt / s.mass[b]) * s.force[b];
+    s.angular_velocity[b] += (0.5 * dt / s.principal_inertia[b].x()) * s.torque[b];
+  }
+}
 
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(CORDEM_NO_VECTOR_CLONES)
 __attribute__((target_clones("avx512f", "avx2", "default")))

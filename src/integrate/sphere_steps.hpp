@@ -1,0 +1,38 @@
+// SPDX-License-Identifier: MIT
+// SPDX-FileCopyrightText: cordem developers
+// The velocity-Verlet steps of free single spheres (World::first_half and second_half for one sphere, the
+// orientation by rotate_by) over many spheres at once: the same IEEE operations, in the same order, in vector
+// lanes, so the bits are those of the one-sphere steps. A sphere's orientation is output only (its inertia is
+// isotropic), but it is part of the state.
+#pragma once
+
+#include "core/types.hpp"
+
+#include <cstddef>
+#include <cstdint>
+
+namespace cordem::integrate {
+
+/// The bodies' columns the sphere steps read and write (body::BodyStore's).
+struct SphereColumns {
+  Vec3* position;
+  Vec3* velocity;
+  Vec3* angular_velocity;
+  Quat* orientation;
+  const Vec3* force;
+  const Vec3* torque;
+  const double* mass;
+  const Vec3* principal_inertia;  // isotropic: x is the moment
+};
+
+/// First half step of spheres bodies[0..count): v += dt/2 F/m, x += dt v, omega += dt/2 T/I, then the rotation.
+void sphere_first_half(const SphereColumns& s, const std::uint32_t* bodies, std::size_t count, double dt);
+
+/// Second half step: v += dt/2 F/m, omega += dt/2 T/I.
+void sphere_second_half(const SphereColumns& s, const std::uint32_t* bodies, std::size_t count, double dt);
+
+/// orientation[b] = rotate_by(orientation[b], angular_velocity[b], dt) for b = bodies[0..count), bit for bit.
+void rotate_spheres(Quat* orientation, const Vec3* angular_velocity, const std::uint32_t* bodies, std::size_t count,
+                    double dt);
+
+}  // namespace cordem::integrate
