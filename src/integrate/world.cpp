@@ -73,7 +73,8 @@ std::size_t World::add_body(body::TemplateId shape, body::MaterialId material, c
   body_first_sphere_.push_back(static_cast<std::uint32_t>(sphere_center_.size()));
   body_bound_.push_back(s.bounding_radius);
   body_sphere_count_.push_back(static_cast<std::uint32_t>(s.radius.size()));
-  centred_sphere_.push_back(s.radius.size() == 1 && s.local_center[0].isZero() && s.bounding_radius == s.radius[0]);
+  sphere_at_centre_.push_back(s.radius.size() == 1 && s.local_center[0].isZero());
+  centred_sphere_.push_back(sphere_at_centre_.back() && s.bounding_radius == s.radius[0]);
   for (std::size_t k = 0; k < s.radius.size(); ++k) {
     sphere_center_.push_back(position + bodies_.orientation[i] * s.local_center[k]);
     sphere_radius_.push_back(s.radius[k]);
@@ -118,12 +119,12 @@ void World::initialize() {
 
 void World::update_spheres() {
   parallel_for(config_.threads, bodies_.size(), kParallelBodies, [&](std::size_t b) {
-    const body::Shape& s = shapes_[bodies_.shape[b]];
     const std::uint32_t first = body_first_sphere_[b];
-    if (s.radius.size() == 1 && s.local_center[0].isZero()) {
+    if (sphere_at_centre_[b]) {
       sphere_center_[first] = bodies_.position[b];
       return;
     }
+    const body::Shape& s = shapes_[bodies_.shape[b]];
     const Mat3 r = bodies_.orientation[b].toRotationMatrix();
     for (std::size_t k = 0; k < s.radius.size(); ++k)
       sphere_center_[first + k] = bodies_.position[b] + r * s.local_center[k];
@@ -448,11 +449,14 @@ void World::gather(std::size_t begin, std::size_t end, contact::LawBlock& b) {
 template <contact::DampingMass Rule>
 void World::gather_raw(std::size_t begin, std::size_t end, contact::LawBlock& b, const std::vector<Vec3>& velocity,
                        const std::vector<Vec3>& angular_velocity) const {
+  // Three passes over the block's contacts (a side; b side or wall; pair and history), each with few enough
+  // source columns to keep its pointers in registers.
   const contact::ContactSet& c = contacts_;
-  for (std::size_t k = begin, j = 0; k < end; ++k, ++j) {
-    const contact::ContactId& id = c.id[k];
-    const std::uint32_t ba = sphere_body_[id.sphere_a];
-    const Vec3& xa = sphere_center_[id.sphere_a];
+  const std::size_t n = end - begin;
+  const contact::ContactId* ids = c.id.data() + begin;
+  for (std::size_t j = 0; j < n; ++j) {
+    const std::uint32_t sa = ids[j].sphere_a, ba = sphere_body_[sa];
+    const Vec3& xa = sphere_center_[sa];
     const Vec3& pa = bodies_.position[ba];
     const Vec3& va = velocity[ba];
     const Vec3& omega_a = angular_velocity[ba];
@@ -460,32 +464,39 @@ void World::gather_raw(std::size_t begin, std::size_t end, contact::LawBlock& b,
     b.com_ax[j] = pa.x(), b.com_ay[j] = pa.y(), b.com_az[j] = pa.z();
     b.body_vax[j] = va.x(), b.body_vay[j] = va.y(), b.body_vaz[j] = va.z();
     b.omega_ax[j] = omega_a.x(), b.omega_ay[j] = omega_a.y(), b.omega_az[j] = omega_a.z();
-    b.radius_a[j] = sphere_radius_[id.sphere_a];
-    b.mass_a[j] = side_mass<Rule>(ba, id.sphere_a);
-    body::MaterialId mat_b;
+    b.radius_a[j] = sphere_radius_[sa];
+    b.mass_a[j] = side_mass<Rule>(ba, sa);
+  }
+  for (std::size_t j = 0; j < n; ++j) {
+    const contact::ContactId& id = ids[j];
     if (id.wall >= 0) {
-      mat_b = walls_[static_cast<std::size_t>(id.wall)].material;
+      const std::size_t k = begin + j;
       b.wall[j] = 1.0;
       b.nx[j] = c.normal.x[k], b.ny[j] = c.normal.y[k], b.nz[j] = c.normal.z[k];
       b.overlap[j] = c.overlap[k];
-    } else {
-      const std::uint32_t bb = sphere_body_[id.sphere_b];
-      mat_b = bodies_.material[bb];
-      const Vec3& xb = sphere_center_[id.sphere_b];
-      const Vec3& pb = bodies_.position[bb];
-      const Vec3& vb = velocity[bb];
-      const Vec3& omega_b = angular_velocity[bb];
-      b.wall[j] = 0.0;
-      b.center_bx[j] = xb.x(), b.center_by[j] = xb.y(), b.center_bz[j] = xb.z();
-      b.com_bx[j] = pb.x(), b.com_by[j] = pb.y(), b.com_bz[j] = pb.z();
-      b.body_vbx[j] = vb.x(), b.body_vby[j] = vb.y(), b.body_vbz[j] = vb.z();
-      b.omega_bx[j] = omega_b.x(), b.omega_by[j] = omega_b.y(), b.omega_bz[j] = omega_b.z();
-      b.radius_b[j] = sphere_radius_[id.sphere_b];
-      b.mass_b[j] = side_mass<Rule>(bb, id.sphere_b);
+      continue;
     }
-    contact::set_pair(b, j, pairs_.get(bodies_.material[ba], mat_b));
-    b.xi_x[j] = c.previous_tangential_overlap.x[k], b.xi_y[j] = c.previous_tangential_overlap.y[k],
-    b.xi_z[j] = c.previous_tangential_overlap.z[k];
+    const std::uint32_t sb = id.sphere_b, bb = sphere_body_[sb];
+    const Vec3& xb = sphere_center_[sb];
+    const Vec3& pb = bodies_.position[bb];
+    const Vec3& vb = velocity[bb];
+    const Vec3& omega_b = angular_velocity[bb];
+    b.wall[j] = 0.0;
+    b.center_bx[j] = xb.x(), b.center_by[j] = xb.y(), b.center_bz[j] = xb.z();
+    b.com_bx[j] = pb.x(), b.com_by[j] = pb.y(), b.com_bz[j] = pb.z();
+    b.body_vbx[j] = vb.x(), b.body_vby[j] = vb.y(), b.body_vbz[j] = vb.z();
+    b.omega_bx[j] = omega_b.x(), b.omega_by[j] = omega_b.y(), b.omega_bz[j] = omega_b.z();
+    b.radius_b[j] = sphere_radius_[sb];
+    b.mass_b[j] = side_mass<Rule>(bb, sb);
+  }
+  const contact::Vec3Column& xi = c.previous_tangential_overlap;
+  for (std::size_t j = 0; j < n; ++j) {
+    const contact::ContactId& id = ids[j];
+    const body::MaterialId mat_b = id.wall >= 0 ? walls_[static_cast<std::size_t>(id.wall)].material
+                                                : bodies_.material[sphere_body_[id.sphere_b]];
+    contact::set_pair(b, j, pairs_.get(bodies_.material[sphere_body_[id.sphere_a]], mat_b));
+    const std::size_t k = begin + j;
+    b.xi_x[j] = xi.x[k], b.xi_y[j] = xi.y[k], b.xi_z[j] = xi.z[k];
   }
 }
 
