@@ -44,3 +44,17 @@ function(cordem_test_binary name)
     set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${labels_file}")
   endif()
 endfunction()
+
+# Sources written to be vectorised (core/vector_clones.hpp): -O3 runs GCC's loop vectoriser with its full cost
+# model, and neither flag changes a result: sqrt need not set errno, and floating-point exceptions are never
+# inspected. FP contraction stays off (cordem_set_warnings), so every lane gives the bits of the scalar code.
+# Under the sanitizers one baseline loop is enough to check (the clones give the same bits, which the optimised
+# builds' tests check). Call it from the CMakeLists.txt of the sources' target (a directory property).
+function(cordem_vectorised_sources)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT CORDEM_SANITIZE)
+    set_source_files_properties(${ARGN} PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math")
+  endif()
+  if(CORDEM_SANITIZE)
+    set_source_files_properties(${ARGN} PROPERTIES COMPILE_DEFINITIONS CORDEM_NO_VECTOR_CLONES)
+  endif()
+endfunction()

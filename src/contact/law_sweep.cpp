@@ -2,6 +2,8 @@
 // SPDX-FileCopyrightText: cordem developers
 #include "contact/law_sweep.hpp"
 
+#include "core/vector_clones.hpp"
+
 #include <algorithm>
 #include <limits>
 #include <type_traits>
@@ -128,18 +130,12 @@ template <class History, class Rolling, bool Kinematics, bool Energy>
 
 }  // namespace
 
-// One definition per law, each compiled three times (the resolver picks one when the program loads). Clang builds
-// (the fuzz targets), sanitizer builds and other architectures get the baseline loop only.
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(CORDEM_NO_VECTOR_CLONES)
-#define CORDEM_VECTOR_CLONES __attribute__((target_clones("avx512f", "avx2", "default"), flatten))
-#else
-#define CORDEM_VECTOR_CLONES [[gnu::flatten]]
-#endif
-
+// One definition per law, each compiled three times (core/vector_clones.hpp).
 #define CORDEM_LAW_SWEEP(History, Rolling)                                                                        \
   template <>                                                                                                    \
-  CORDEM_VECTOR_CLONES void sweep<History, Rolling>(const HertzMindlinLaw<History, Rolling>& law, LawBlock& block, \
-                                                    std::size_t n, double dt, bool kinematics, bool energy) {    \
+  CORDEM_VECTOR_CLONES __attribute__((flatten)) void sweep<History, Rolling>(                                    \
+      const HertzMindlinLaw<History, Rolling>& law, LawBlock& block, std::size_t n, double dt, bool kinematics,  \
+      bool energy) {                                                                                             \
     if (kinematics)                                                                                              \
       energy ? sweep_law<History, Rolling, true, true>(law, block, n, dt)                                        \
              : sweep_law<History, Rolling, true, false>(law, block, n, dt);                                      \
@@ -159,7 +155,6 @@ CORDEM_LAW_SWEEP(RotateThenAdd, LiggghtsRolling)
 CORDEM_LAW_SWEEP(RotateThenAdd, NoRolling)
 
 #undef CORDEM_LAW_SWEEP
-#undef CORDEM_VECTOR_CLONES
 
 void store_results(const LawBlock& b, std::size_t begin, std::size_t n, ContactSet& c) {
   // Column by column (measured faster than one loop over all columns, which interleaves 20 store streams).

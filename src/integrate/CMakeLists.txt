@@ -11,11 +11,5 @@ endif()
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   set_source_files_properties(world.cpp PROPERTIES COMPILE_OPTIONS "--param=inline-unit-growth=400")
 endif()
-# The spheres' steps are written to be vectorised, like the law's sweep (src/contact/CMakeLists.txt):
-# the same flags, which change no result, and the baseline loop only under the sanitizers.
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT CORDEM_SANITIZE)
-  set_source_files_properties(sphere_steps.cpp PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math")
-endif()
-if(CORDEM_SANITIZE)
-  set_source_files_properties(sphere_steps.cpp PROPERTIES COMPILE_DEFINITIONS CORDEM_NO_VECTOR_CLONES)
-endif()
+# The spheres' orientation step (integrate/sphere_steps.hpp) is vectorised code.
+cordem_vectorised_sources(sphere_steps.cpp)

@@ -2,6 +2,8 @@
 // SPDX-FileCopyrightText: cordem developers
 #include "integrate/sphere_steps.hpp"
 
+#include "core/vector_clones.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -90,9 +92,7 @@ void sphere_second_half(const SphereColumns& s, const std::uint32_t* bodies, std
   }
 }
 
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(CORDEM_NO_VECTOR_CLONES)
-__attribute__((target_clones("avx512f", "avx2", "default")))
-#endif
+CORDEM_VECTOR_CLONES
 void rotate_spheres(Quat* orientation, const Vec3* angular_velocity, const std::uint32_t* bodies, std::size_t count,
                     double dt) {
   SphereLanes l;
