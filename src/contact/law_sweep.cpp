@@ -12,9 +12,17 @@ namespace cordem::contact {
 
 namespace {
 
+// A lane's contact geometry and kinematics, the law's inputs besides the pair and the history.
+struct LaneGeometry {
+  Lane3 normal;
+  double overlap;
+  Lane3 point, arm_a, arm_b, velocity;
+  double effective_radius, effective_mass;
+};
+
 // The contact geometry and kinematics of lane j from the raw inputs, in the order World evaluated them on Vec3
 // (so the bits are those of the scalar code it replaces).
-[[gnu::always_inline]] inline void lane_kinematics(LawBlock& b, std::size_t j) {
+[[gnu::always_inline]] inline LaneGeometry lane_kinematics(const LawBlock& b, std::size_t j) {
   const bool wall = b.wall[j] != 0.0;
   const Lane3 xa{b.center_ax[j], b.center_ay[j], b.center_az[j]};
   const Lane3 xb{b.center_bx[j], b.center_by[j], b.center_bz[j]};
@@ -30,42 +38,59 @@ namespace {
   const Lane3 va = Lane3{b.body_vax[j], b.body_vay[j], b.body_vaz[j]} + cross(omega_a, arm_a);
   const Lane3 arm_b = select(wall, Lane3{}, point - Lane3{b.com_bx[j], b.com_by[j], b.com_bz[j]});
   const Lane3 vb = select(wall, Lane3{}, Lane3{b.body_vbx[j], b.body_vby[j], b.body_vbz[j]} + cross(omega_b, arm_b));
-  const Lane3 v = va - vb;
   constexpr double kInfinity = std::numeric_limits<double>::infinity();
   const double ma = b.mass_a[j], mb = b.mass_b[j];
   const double pair_mass = ma == kInfinity ? mb : (mb == kInfinity ? ma : ma * mb / (ma + mb));
-  b.nx[j] = normal.x, b.ny[j] = normal.y, b.nz[j] = normal.z;
-  b.overlap[j] = overlap;
-  b.point_x[j] = point.x, b.point_y[j] = point.y, b.point_z[j] = point.z;
-  b.arm_ax[j] = arm_a.x, b.arm_ay[j] = arm_a.y, b.arm_az[j] = arm_a.z;
-  b.arm_bx[j] = arm_b.x, b.arm_by[j] = arm_b.y, b.arm_bz[j] = arm_b.z;
-  b.vx[j] = v.x, b.vy[j] = v.y, b.vz[j] = v.z;
-  b.effective_radius[j] = wall ? ra : ra * rb / (ra + rb);
-  b.effective_mass[j] = wall ? ma : pair_mass;
+  return {normal,         overlap, point, arm_a, arm_b, va - vb, wall ? ra : ra * rb / (ra + rb),
+          wall ? ma : pair_mass};
 }
 
-template <class History, class Rolling, bool Kinematics, bool Energy>
+[[gnu::always_inline]] inline LaneGeometry given_geometry(const LawBlock& b, std::size_t j) {
+  return {{b.nx[j], b.ny[j], b.nz[j]},
+          b.overlap[j],
+          {},  // the law does not read the point
+          {b.arm_ax[j], b.arm_ay[j], b.arm_az[j]},
+          {b.arm_bx[j], b.arm_by[j], b.arm_bz[j]},
+          {b.vx[j], b.vy[j], b.vz[j]},
+          b.effective_radius[j],
+          b.effective_mass[j]};
+}
+
+[[gnu::always_inline]] inline void store_geometry(LawBlock& b, std::size_t j, const LaneGeometry& g) {
+  b.nx[j] = g.normal.x, b.ny[j] = g.normal.y, b.nz[j] = g.normal.z;
+  b.overlap[j] = g.overlap;
+  b.point_x[j] = g.point.x, b.point_y[j] = g.point.y, b.point_z[j] = g.point.z;
+  b.arm_ax[j] = g.arm_a.x, b.arm_ay[j] = g.arm_a.y, b.arm_az[j] = g.arm_a.z;
+  b.arm_bx[j] = g.arm_b.x, b.arm_by[j] = g.arm_b.y, b.arm_bz[j] = g.arm_b.z;
+  b.vx[j] = g.velocity.x, b.vy[j] = g.velocity.y, b.vz[j] = g.velocity.z;
+  b.effective_radius[j] = g.effective_radius;
+  b.effective_mass[j] = g.effective_mass;
+}
+
+// Results = false: only what the step needs (the history, the force and both torques) is written, not the
+// geometry, the force's parts nor the sliding flag (contact results on request).
+template <class History, class Rolling, bool Kinematics, bool Energy, bool Results>
 [[gnu::always_inline]] inline void sweep_lanes(const HertzMindlinLaw<History, Rolling>& law, LawBlock& b,
                                                std::size_t n, double dt) {
   const HertzMindlinRules rules = law.rules;
   const Rolling rolling_model = law.rolling;
   for (std::size_t j = 0; j < n; ++j) {
-    if constexpr (Kinematics) lane_kinematics(b, j);
+    const LaneGeometry g = Kinematics ? lane_kinematics(b, j) : given_geometry(b, j);
+    if constexpr (Kinematics && Results) store_geometry(b, j, g);
     body::PairParams pair;
     pair.effective_youngs = b.youngs[j];
     pair.effective_shear = b.shear[j];
     pair.damping_ratio = b.damping_ratio[j];
     pair.static_friction = b.friction[j];
     pair.rolling_friction = b.rolling_friction[j];
-    const Lane3 normal{b.nx[j], b.ny[j], b.nz[j]};
-    const HertzMindlinLaneInput in{normal, b.overlap[j], {b.vx[j], b.vy[j], b.vz[j]}, b.effective_radius[j],
-                                   b.effective_mass[j]};
+    const Lane3 normal = g.normal;
+    const HertzMindlinLaneInput in{normal, g.overlap, g.velocity, g.effective_radius, g.effective_mass};
     Lane3 xi{b.xi_x[j], b.xi_y[j], b.xi_z[j]};
     const HertzMindlinLaneResult r = hertz_mindlin_lane<History>(pair, in, xi, dt, rules);
     const bool wall = b.wall[j] != 0.0;
     const Lane3 f = (r.normal_elastic + r.normal_damping) * normal + r.tangential;  // Contact::force_on_a
-    const Lane3 arm_a{b.arm_ax[j], b.arm_ay[j], b.arm_az[j]};
-    const Lane3 arm_b{b.arm_bx[j], b.arm_by[j], b.arm_bz[j]};
+    const Lane3 arm_a = g.arm_a;
+    const Lane3 arm_b = g.arm_b;
     Lane3 torque_a = cross(arm_a, f);
     Lane3 torque_b = select(wall, Lane3{}, cross(arm_b, -f));
     if constexpr (!std::is_same_v<Rolling, NoRolling>) {
@@ -76,7 +101,7 @@ template <class History, class Rolling, bool Kinematics, bool Energy>
                                      arm_b,
                                      b.radius_a[j],
                                      b.radius_b[j],
-                                     b.effective_radius[j],
+                                     g.effective_radius,
                                      wall};
       const RollingLaneTorques t =
           rolling_model.lane_torques(pair.rolling_friction, r.normal_elastic, r.normal_damping, rolling);
@@ -91,15 +116,17 @@ template <class History, class Rolling, bool Kinematics, bool Energy>
       b.rolling_bx[j] = b.rolling_by[j] = b.rolling_bz[j] = 0.0;
     }
     b.xi_x[j] = xi.x, b.xi_y[j] = xi.y, b.xi_z[j] = xi.z;
-    b.normal_elastic[j] = r.normal_elastic;
-    b.normal_damping[j] = r.normal_damping;
-    b.normal_stiffness[j] = r.normal_stiffness;
-    b.normal_damping_coefficient[j] = r.normal_damping_coefficient;
-    b.ft_x[j] = r.tangential.x, b.ft_y[j] = r.tangential.y, b.ft_z[j] = r.tangential.z;
     b.f_x[j] = f.x, b.f_y[j] = f.y, b.f_z[j] = f.z;
     b.torque_ax[j] = torque_a.x, b.torque_ay[j] = torque_a.y, b.torque_az[j] = torque_a.z;
     b.torque_bx[j] = torque_b.x, b.torque_by[j] = torque_b.y, b.torque_bz[j] = torque_b.z;
-    b.sliding[j] = r.sliding ? 1.0 : 0.0;
+    if constexpr (Results) {
+      b.normal_elastic[j] = r.normal_elastic;
+      b.normal_damping[j] = r.normal_damping;
+      b.normal_stiffness[j] = r.normal_stiffness;
+      b.normal_damping_coefficient[j] = r.normal_damping_coefficient;
+      b.ft_x[j] = r.tangential.x, b.ft_y[j] = r.tangential.y, b.ft_z[j] = r.tangential.z;
+      b.sliding[j] = r.sliding ? 1.0 : 0.0;
+    }
     if constexpr (Energy) {
       b.tangential_stiffness[j] = r.tangential_stiffness;
       b.sliding_dissipation[j] = r.sliding_dissipation;
@@ -118,14 +145,14 @@ constexpr HertzMindlinLaw<History, Rolling> preset_law() {
   return law;
 }
 
-template <class History, class Rolling, bool Kinematics, bool Energy>
+template <class History, class Rolling, bool Kinematics, bool Energy, bool Results = true>
 [[gnu::always_inline]] inline void sweep_law(const HertzMindlinLaw<History, Rolling>& law, LawBlock& b, std::size_t n,
                                              double dt) {
   static constexpr HertzMindlinLaw<History, Rolling> kPreset = preset_law<History, Rolling>();
   if (law == kPreset)
-    sweep_lanes<History, Rolling, Kinematics, Energy>(kPreset, b, n, dt);
+    sweep_lanes<History, Rolling, Kinematics, Energy, Results>(kPreset, b, n, dt);
   else
-    sweep_lanes<History, Rolling, Kinematics, Energy>(law, b, n, dt);
+    sweep_lanes<History, Rolling, Kinematics, Energy, Results>(law, b, n, dt);
 }
 
 }  // namespace
@@ -135,8 +162,10 @@ template <class History, class Rolling, bool Kinematics, bool Energy>
   template <>                                                                                                    \
   CORDEM_VECTOR_CLONES __attribute__((flatten)) void sweep<History, Rolling>(                                    \
       const HertzMindlinLaw<History, Rolling>& law, LawBlock& block, std::size_t n, double dt, bool kinematics,  \
-      bool energy) {                                                                                             \
-    if (kinematics)                                                                                              \
+      bool energy, bool results) {                                                                               \
+    if (kinematics && !energy && !results)                                                                       \
+      sweep_law<History, Rolling, true, false, false>(law, block, n, dt);                                        \
+    else if (kinematics)                                                                                         \
       energy ? sweep_law<History, Rolling, true, true>(law, block, n, dt)                                        \
              : sweep_law<History, Rolling, true, false>(law, block, n, dt);                                      \
     else                                                                                                         \

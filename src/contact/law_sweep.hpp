@@ -70,10 +70,12 @@ inline void set_pair(LawBlock& b, std::size_t j, const body::PairParams& pair) {
 }
 
 /// Runs the law on lanes [0, n) of the block (n <= kLawBlock); kinematics: compute the geometry and kinematics
-/// first (see LawBlock); energy: also write the energy terms.
+/// first (see LawBlock); energy: also write the energy terms; results = false (with kinematics, without energy):
+/// write only the updated history, the force on a and both torques, not the geometry, the force's parts or the
+/// sliding flag.
 template <class History, class Rolling>
 void sweep(const HertzMindlinLaw<History, Rolling>& law, LawBlock& block, std::size_t n, double dt, bool kinematics,
-           bool energy);
+           bool energy, bool results = true);
 
 /// Writes lanes [0, n) of a swept block (histories, geometry, kinematics, results) into rows [begin, begin + n) of
 /// a contact set, whose identities are already in place.

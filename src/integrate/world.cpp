@@ -598,7 +598,7 @@ void World::evaluate_contacts_with(const Law& law) {
         gather<DampingMass::contact_point_shared>(begin, end, block), kinematics = false;
         break;
     }
-    contact::sweep(law, block, end - begin, dt, kinematics, energy);
+    contact::sweep(law, block, end - begin, dt, kinematics, energy, results_kept_);
     if (results_kept_) {
       scatter(begin, end, block);
     } else {
