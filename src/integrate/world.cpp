@@ -513,31 +513,36 @@ void World::scatter(std::size_t begin, std::size_t end, const contact::LawBlock&
 }
 
 template <class ContactLoads>
-void World::add_contact_loads(std::size_t begin, std::size_t end, const ContactLoads& loads) {
+void World::add_contact_loads(std::size_t begin, std::size_t end, ContactLoads loads) {
   // Sequential in contact order: bit-identical whatever the thread count. Contacts come ordered by their a side,
   // and a contact's two bodies differ, so the a body's sums stay in registers over its run of contacts: the same
   // additions in the same order as adding to memory each time, without waiting for each store.
-  const contact::ContactSet& c = contacts_;
+  // The arrays are held in locals: Eigen's stores go through SSE types that may alias anything, which would make
+  // every iteration reload them from the World.
+  const contact::ContactId* const ids = contacts_.id.data();
+  const std::uint32_t* const body_of = sphere_body_.data();
+  Vec3* const force = bodies_.force.data();
+  Vec3* const torque = bodies_.torque.data();
   constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
   std::uint32_t run = kNone;
   Vec3 force_a = Vec3::Zero(), torque_a = Vec3::Zero();
   for (std::size_t k = begin, j = 0; k < end; ++k, ++j) {
-    const contact::ContactId& id = c.id[k];
-    const std::uint32_t ba = sphere_body_[id.sphere_a];
+    const contact::ContactId& id = ids[k];
+    const std::uint32_t ba = body_of[id.sphere_a];
     if (ba != run) {
-      if (run != kNone) bodies_.force[run] = force_a, bodies_.torque[run] = torque_a;
-      run = ba, force_a = bodies_.force[ba], torque_a = bodies_.torque[ba];
+      if (run != kNone) force[run] = force_a, torque[run] = torque_a;
+      run = ba, force_a = force[ba], torque_a = torque[ba];
     }
     const Vec3 f = loads.force_on_a(k, j);
     force_a += f;
     torque_a += loads.torque_a(k, j);
     if (id.wall < 0) {
-      const std::uint32_t bb = sphere_body_[id.sphere_b];
-      bodies_.force[bb] -= f;
-      bodies_.torque[bb] += loads.torque_b(k, j);
+      const std::uint32_t bb = body_of[id.sphere_b];
+      force[bb] -= f;
+      torque[bb] += loads.torque_b(k, j);
     }
   }
-  if (run != kNone) bodies_.force[run] = force_a, bodies_.torque[run] = torque_a;
+  if (run != kNone) force[run] = force_a, torque[run] = torque_a;
 }
 
 void World::reduce(std::size_t begin, std::size_t end) {

@@ -203,7 +203,7 @@ class World {
   void reduce(std::size_t begin, std::size_t end);
   void reduce(std::size_t begin, std::size_t end, const contact::LawBlock& block);
   template <class ContactLoads>
-  void add_contact_loads(std::size_t begin, std::size_t end, const ContactLoads& loads);
+  void add_contact_loads(std::size_t begin, std::size_t end, ContactLoads loads);
   /// Closes the energy account of contacts_[k], which has ended, into the ended contacts' total.
   void close_energy(std::size_t k);
   /// Advances every contact's energy account to this evaluation (start: only records it).
