@@ -210,18 +210,28 @@ void World::merge_contacts() {
   contact_rows_valid_ = false;
   // A contact that continues keeps its history; a new one starts from zero. Mostly the contacts are those of the
   // last step: then nothing moves. The other columns are the evaluation's to write (or to leave, results on request).
-  if (contacts_.id != keys_) {
+  const std::vector<contact::ContactId>& old_ids = contacts_.id;
+  // The contacts before the first that differs are the last step's at the same places.
+  const std::size_t same = static_cast<std::size_t>(
+      std::mismatch(keys_.begin(), keys_.end(), old_ids.begin(), old_ids.end()).first - keys_.begin());
+  if (same != n || old_ids.size() != n) {
     // Both lists are in key order: one merge pass carries every continuing contact over. The energy accounts
     // travel with their contacts in the same pass; a contact that ended closes its account.
     const bool energy = config_.track_energy;
     if (energy) {
       energy_.resize(contacts_.size());
       next_energy_.assign(n, contact::ContactEnergy{});
+      std::copy(energy_.begin(), energy_.begin() + static_cast<std::ptrdiff_t>(same), next_energy_.begin());
     }
     next_history_.resize(n);
-    const std::vector<contact::ContactId>& old_ids = contacts_.id;
-    std::size_t old = 0;
-    for (std::size_t k = 0; k < n; ++k) {
+    const auto copy_leading = [same](const std::vector<double>& from, std::vector<double>& to) {
+      std::copy(from.begin(), from.begin() + static_cast<std::ptrdiff_t>(same), to.begin());
+    };
+    copy_leading(contacts_.tangential_overlap.x, next_history_.x);
+    copy_leading(contacts_.tangential_overlap.y, next_history_.y);
+    copy_leading(contacts_.tangential_overlap.z, next_history_.z);
+    std::size_t old = same;
+    for (std::size_t k = same; k < n; ++k) {
       for (; old < old_ids.size() && old_ids[old] < keys_[k]; ++old)
         if (energy) close_energy(old);
       Vec3 xi = Vec3::Zero();
