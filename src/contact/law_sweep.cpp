@@ -22,6 +22,7 @@ struct LaneGeometry {
 
 // The contact geometry and kinematics of lane j from the raw inputs, in the order World evaluated them on Vec3
 // (so the bits are those of the scalar code it replaces).
+template <bool Centred>
 [[gnu::always_inline]] inline LaneGeometry lane_kinematics(const LawBlock& b, std::size_t j) {
   const bool wall = b.wall[j] != 0.0;
   const Lane3 xa{b.center_ax[j], b.center_ay[j], b.center_az[j]};
@@ -32,11 +33,13 @@ struct LaneGeometry {
   const Lane3 normal = select(wall, Lane3{b.nx[j], b.ny[j], b.nz[j]}, d / dist);
   const double overlap = wall ? b.overlap[j] : ra + rb - dist;
   const Lane3 point = xa - (ra - 0.5 * overlap) * normal;
-  const Lane3 arm_a = point - Lane3{b.com_ax[j], b.com_ay[j], b.com_az[j]};
+  const Lane3 com_a = Centred ? xa : Lane3{b.com_ax[j], b.com_ay[j], b.com_az[j]};
+  const Lane3 com_b = Centred ? xb : Lane3{b.com_bx[j], b.com_by[j], b.com_bz[j]};
+  const Lane3 arm_a = point - com_a;
   const Lane3 omega_a{b.omega_ax[j], b.omega_ay[j], b.omega_az[j]};
   const Lane3 omega_b{b.omega_bx[j], b.omega_by[j], b.omega_bz[j]};
   const Lane3 va = Lane3{b.body_vax[j], b.body_vay[j], b.body_vaz[j]} + cross(omega_a, arm_a);
-  const Lane3 arm_b = select(wall, Lane3{}, point - Lane3{b.com_bx[j], b.com_by[j], b.com_bz[j]});
+  const Lane3 arm_b = select(wall, Lane3{}, point - com_b);
   const Lane3 vb = select(wall, Lane3{}, Lane3{b.body_vbx[j], b.body_vby[j], b.body_vbz[j]} + cross(omega_b, arm_b));
   constexpr double kInfinity = std::numeric_limits<double>::infinity();
   const double ma = b.mass_a[j], mb = b.mass_b[j];
@@ -69,13 +72,13 @@ struct LaneGeometry {
 
 // Results = false: only what the step needs (the history, the force and both torques) is written, not the
 // geometry, the force's parts nor the sliding flag (contact results on request).
-template <class History, class Rolling, bool Kinematics, bool Energy, bool Results>
+template <class History, class Rolling, bool Kinematics, bool Energy, bool Results, bool Centred>
 [[gnu::always_inline]] inline void sweep_lanes(const HertzMindlinLaw<History, Rolling>& law, LawBlock& b,
                                                std::size_t n, double dt) {
   const HertzMindlinRules rules = law.rules;
   const Rolling rolling_model = law.rolling;
   for (std::size_t j = 0; j < n; ++j) {
-    const LaneGeometry g = Kinematics ? lane_kinematics(b, j) : given_geometry(b, j);
+    const LaneGeometry g = Kinematics ? lane_kinematics<Centred>(b, j) : given_geometry(b, j);
     if constexpr (Kinematics && Results) store_geometry(b, j, g);
     body::PairParams pair;
     pair.effective_youngs = b.youngs[j];
@@ -145,14 +148,14 @@ constexpr HertzMindlinLaw<History, Rolling> preset_law() {
   return law;
 }
 
-template <class History, class Rolling, bool Kinematics, bool Energy, bool Results = true>
+template <class History, class Rolling, bool Kinematics, bool Energy, bool Results = true, bool Centred = false>
 [[gnu::always_inline]] inline void sweep_law(const HertzMindlinLaw<History, Rolling>& law, LawBlock& b, std::size_t n,
                                              double dt) {
   static constexpr HertzMindlinLaw<History, Rolling> kPreset = preset_law<History, Rolling>();
   if (law == kPreset)
-    sweep_lanes<History, Rolling, Kinematics, Energy, Results>(kPreset, b, n, dt);
+    sweep_lanes<History, Rolling, Kinematics, Energy, Results, Centred>(kPreset, b, n, dt);
   else
-    sweep_lanes<History, Rolling, Kinematics, Energy, Results>(law, b, n, dt);
+    sweep_lanes<History, Rolling, Kinematics, Energy, Results, Centred>(law, b, n, dt);
 }
 
 }  // namespace
@@ -163,11 +166,14 @@ template <class History, class Rolling, bool Kinematics, bool Energy, bool Resul
   CORDEM_VECTOR_CLONES __attribute__((flatten)) void sweep<History, Rolling>(                                    \
       const HertzMindlinLaw<History, Rolling>& law, LawBlock& block, std::size_t n, double dt, bool kinematics,  \
       bool energy, bool results) {                                                                               \
-    if (kinematics && !energy && !results)                                                                       \
-      sweep_law<History, Rolling, true, false, false>(law, block, n, dt);                                        \
+    if (kinematics && block.centred)                                                                             \
+      energy    ? sweep_law<History, Rolling, true, true, true, true>(law, block, n, dt)                         \
+      : results ? sweep_law<History, Rolling, true, false, true, true>(law, block, n, dt)                        \
+                : sweep_law<History, Rolling, true, false, false, true>(law, block, n, dt);                      \
     else if (kinematics)                                                                                         \
-      energy ? sweep_law<History, Rolling, true, true>(law, block, n, dt)                                        \
-             : sweep_law<History, Rolling, true, false>(law, block, n, dt);                                      \
+      energy    ? sweep_law<History, Rolling, true, true>(law, block, n, dt)                                     \
+      : results ? sweep_law<History, Rolling, true, false>(law, block, n, dt)                                    \
+                : sweep_law<History, Rolling, true, false, false>(law, block, n, dt);                            \
     else                                                                                                         \
       energy ? sweep_law<History, Rolling, false, true>(law, block, n, dt)                                       \
              : sweep_law<History, Rolling, false, false>(law, block, n, dt);                                     \

@@ -47,6 +47,10 @@ struct LawBlock {
   alignas(64) Column<> omega_ax, omega_ay, omega_az, omega_bx, omega_by, omega_bz;
   alignas(64) Column<> radius_a, radius_b;
   alignas(64) Column<> wall;  // 1: wall contact, 0: sphere-sphere
+  // Every contact of the block is between bodies whose one sphere is at their centre of mass (or such a body and a
+  // wall): the sweep takes the sphere centres for the centres of mass (the same numbers), and the gather leaves
+  // com_* as they were.
+  bool centred = false;
   // History, read and updated.
   alignas(64) Column<> xi_x, xi_y, xi_z;
   // Results.

@@ -464,14 +464,23 @@ void World::gather_raw(std::size_t begin, std::size_t end, contact::LawBlock& b,
   const contact::ContactSet& c = contacts_;
   const std::size_t n = end - begin;
   const contact::ContactId* ids = c.id.data() + begin;
+  // Single spheres at their bodies' centres (update_spheres() copies the position): their centres of mass are
+  // their centres, which the sweep then reads for both.
+  char centred = 1;
+  for (std::size_t j = 0; j < n; ++j)
+    centred &= sphere_at_centre_[sphere_body_[ids[j].sphere_a]] &
+               (ids[j].wall >= 0 || sphere_at_centre_[sphere_body_[ids[j].sphere_b]]);
+  b.centred = centred != 0;
   for (std::size_t j = 0; j < n; ++j) {
     const std::uint32_t sa = ids[j].sphere_a, ba = sphere_body_[sa];
     const Vec3& xa = sphere_center_[sa];
-    const Vec3& pa = bodies_.position[ba];
     const Vec3& va = velocity[ba];
     const Vec3& omega_a = angular_velocity[ba];
     b.center_ax[j] = xa.x(), b.center_ay[j] = xa.y(), b.center_az[j] = xa.z();
-    b.com_ax[j] = pa.x(), b.com_ay[j] = pa.y(), b.com_az[j] = pa.z();
+    if (!centred) {
+      const Vec3& pa = bodies_.position[ba];
+      b.com_ax[j] = pa.x(), b.com_ay[j] = pa.y(), b.com_az[j] = pa.z();
+    }
     b.body_vax[j] = va.x(), b.body_vay[j] = va.y(), b.body_vaz[j] = va.z();
     b.omega_ax[j] = omega_a.x(), b.omega_ay[j] = omega_a.y(), b.omega_az[j] = omega_a.z();
     b.radius_a[j] = sphere_radius_[sa];
@@ -488,12 +497,14 @@ void World::gather_raw(std::size_t begin, std::size_t end, contact::LawBlock& b,
     }
     const std::uint32_t sb = id.sphere_b, bb = sphere_body_[sb];
     const Vec3& xb = sphere_center_[sb];
-    const Vec3& pb = bodies_.position[bb];
     const Vec3& vb = velocity[bb];
     const Vec3& omega_b = angular_velocity[bb];
     b.wall[j] = 0.0;
     b.center_bx[j] = xb.x(), b.center_by[j] = xb.y(), b.center_bz[j] = xb.z();
-    b.com_bx[j] = pb.x(), b.com_by[j] = pb.y(), b.com_bz[j] = pb.z();
+    if (!centred) {
+      const Vec3& pb = bodies_.position[bb];
+      b.com_bx[j] = pb.x(), b.com_by[j] = pb.y(), b.com_bz[j] = pb.z();
+    }
     b.body_vbx[j] = vb.x(), b.body_vby[j] = vb.y(), b.body_vbz[j] = vb.z();
     b.omega_bx[j] = omega_b.x(), b.omega_by[j] = omega_b.y(), b.omega_bz[j] = omega_b.z();
     b.radius_b[j] = sphere_radius_[sb];
