@@ -513,9 +513,14 @@ void World::gather_raw(std::size_t begin, std::size_t end, contact::LawBlock& b,
   const contact::Vec3Column& xi = c.previous_tangential_overlap;
   for (std::size_t j = 0; j < n; ++j) {
     const contact::ContactId& id = ids[j];
-    const body::MaterialId mat_b = id.wall >= 0 ? walls_[static_cast<std::size_t>(id.wall)].material
-                                                : bodies_.material[sphere_body_[id.sphere_b]];
-    contact::set_pair(b, j, pairs_.get(bodies_.material[sphere_body_[id.sphere_a]], mat_b));
+    // With one material every pair is that material's with itself.
+    if (pairs_.material_count() == 1) {
+      contact::set_pair(b, j, pairs_.get(0, 0));
+    } else {
+      const body::MaterialId mat_b = id.wall >= 0 ? walls_[static_cast<std::size_t>(id.wall)].material
+                                                  : bodies_.material[sphere_body_[id.sphere_b]];
+      contact::set_pair(b, j, pairs_.get(bodies_.material[sphere_body_[id.sphere_a]], mat_b));
+    }
     const std::size_t k = begin + j;
     b.xi_x[j] = xi.x[k], b.xi_y[j] = xi.y[k], b.xi_z[j] = xi.z[k];
   }
@@ -774,6 +779,10 @@ void World::second_half(std::size_t b) {
 }
 
 void World::list_moving_bodies() {
+  // The lists change only with the bodies' fixed flags (bodies() lets a caller set them): comparing the flags the
+  // lists were made from costs less than making them again.
+  if (listed_fixed_ == bodies_.fixed) return;
+  listed_fixed_ = bodies_.fixed;
   free_spheres_.clear();
   other_moving_bodies_.clear();
   for (std::uint32_t b = 0; b < bodies_.size(); ++b)

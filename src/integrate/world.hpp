@@ -239,6 +239,7 @@ class World {
   std::vector<double> body_bound_;  // bounding-sphere radius about the centre of mass, per body
   std::vector<std::uint32_t> body_sphere_count_;
   std::vector<std::uint32_t> free_spheres_, other_moving_bodies_;  // list_moving_bodies()
+  std::vector<char> listed_fixed_;                                  // the fixed flags the lists were made from
   std::vector<char> sphere_at_centre_;  // 1: one sphere, at the centre of mass
   std::vector<char> centred_sphere_;  // 1: one sphere, at the centre of mass, of the bounding radius
   double cell_size_ = 0;
