@@ -163,20 +163,33 @@ void World::find_contacts() {
     neighbours_.build(bodies_.position, body_bound_, cell_size_, walls_, wall_grids_);
   keys_.clear();
   wall_hits_.clear();
-  for (const auto& [bi, bj] : neighbours_.body_pairs()) {
+  const auto& candidates = neighbours_.body_pairs();
+  // Pairs of single spheres at their centres of mass, with their bounds as radii: the bounding test is the sphere
+  // test, on the same numbers (update_spheres() copies the position). Their keys are written whether they touch or
+  // not, and kept by advancing the count: no branch on an unpredictable test.
+  sphere_pair_keys_.resize(candidates.size());
+  std::size_t sphere_pairs = 0;
+  for (const auto& [bi, bj] : candidates) {
     if (bodies_.fixed[bi] && bodies_.fixed[bj]) continue;
     const double reach = body_bound_[bi] + body_bound_[bj];
-    if ((bodies_.position[bi] - bodies_.position[bj]).squaredNorm() >= reach * reach) continue;
-    // Two single spheres at their centres of mass with their bounds as radii: the test above was the sphere test,
-    // on the same numbers (update_spheres() copies the position).
-    if (centred_sphere_[bi] && centred_sphere_[bj])
-      keys_.push_back({-1, body_first_sphere_[bi], body_first_sphere_[bj]});
-    else
+    const bool touching = !((bodies_.position[bi] - bodies_.position[bj]).squaredNorm() >= reach * reach);
+    if (centred_sphere_[bi] && centred_sphere_[bj]) {
+      sphere_pair_keys_[sphere_pairs] = {-1, body_first_sphere_[bi], body_first_sphere_[bj]};
+      sphere_pairs += touching ? 1 : 0;
+    } else if (touching) {
       add_sphere_pairs(bi, bj);
+    }
   }
   // Spheres of lower bodies have lower indices, so pairs of single spheres are in (a, b) order already; a clump's
   // spheres pair with several bodies in turn and need the sort.
-  if (!std::is_sorted(keys_.begin(), keys_.end())) std::sort(keys_.begin(), keys_.end());
+  if (keys_.empty()) {
+    keys_.swap(sphere_pair_keys_);
+    keys_.resize(sphere_pairs);
+  } else {
+    keys_.insert(keys_.end(), sphere_pair_keys_.begin(),
+                 sphere_pair_keys_.begin() + static_cast<std::ptrdiff_t>(sphere_pairs));
+    if (!std::is_sorted(keys_.begin(), keys_.end())) std::sort(keys_.begin(), keys_.end());
+  }
 
   thread_local std::vector<contact::WallHit> hits;
   thread_local std::vector<std::pair<std::uint32_t, contact::WallHit>> body_hits;

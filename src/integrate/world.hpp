@@ -249,6 +249,7 @@ class World {
 
   // This step's contacts as found, in contacts_'s order: identities, and each wall contact's normal and overlap.
   std::vector<contact::ContactId> keys_;
+  std::vector<contact::ContactId> sphere_pair_keys_;  // scratch of find_contacts
   std::vector<contact::WallHit> wall_hits_;
 
   contact::ContactSet contacts_;  // sphere-sphere by (a, b), then wall contacts by (wall, a, element)
