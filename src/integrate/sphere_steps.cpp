@@ -72,37 +72,26 @@ void sines(SphereLanes& l, std::size_t n) {
 }  // namespace
 
 // The kicks and the drift are World::first_half's and second_half's expressions on Vec3 (the lanes would cost a
-// transposition of 17 values per sphere for four divisions saved). The columns are copied into locals: Eigen's
-// stores go through SSE types that may alias anything, which made every iteration reload them from `s`.
-void sphere_first_half(const SphereColumns& s, const std::uint32_t* bodies, std::size_t count, double dt) {
-  Vec3* const position = s.position;
-  Vec3* const velocity = s.velocity;
-  Vec3* const angular_velocity = s.angular_velocity;
-  const Vec3* const force = s.force;
-  const Vec3* const torque = s.torque;
-  const double* const mass = s.mass;
-  const Vec3* const inertia = s.principal_inertia;
+// transposition of 17 values per sphere for four divisions saved). The columns are read from a local copy: Eigen's
+// stores go through SSE types that may alias anything, which made every iteration reload them from `columns`.
+void sphere_first_half(const SphereColumns& columns, const std::uint32_t* bodies, std::size_t count, double dt) {
+  const SphereColumns s = columns;
   for (std::size_t i = 0; i < count; ++i) {
     const std::uint32_t b = bodies[i];
-    const double inv_m = 1.0 / mass[b];
-    velocity[b] += (0.5 * dt * inv_m) * force[b];
-    position[b] += dt * velocity[b];
-    angular_velocity[b] += (0.5 * dt / inertia[b].x()) * torque[b];
+    const double inv_m = 1.0 / s.mass[b];
+    s.velocity[b] += (0.5 * dt * inv_m) * s.force[b];
+    s.position[b] += dt * s.velocity[b];
+    s.angular_velocity[b] += (0.5 * dt / s.principal_inertia[b].x()) * s.torque[b];
   }
-  rotate_spheres(s.orientation, angular_velocity, bodies, count, dt);
+  rotate_spheres(s.orientation, s.angular_velocity, bodies, count, dt);
 }
 
-void sphere_second_half(const SphereColumns& s, const std::uint32_t* bodies, std::size_t count, double dt) {
-  Vec3* const velocity = s.velocity;
-  Vec3* const angular_velocity = s.angular_velocity;
-  const Vec3* const force = s.force;
-  const Vec3* const torque = s.torque;
-  const double* const mass = s.mass;
-  const Vec3* const inertia = s.principal_inertia;
+void sphere_second_half(const SphereColumns& columns, const std::uint32_t* bodies, std::size_t count, double dt) {
+  const SphereColumns s = columns;
   for (std::size_t i = 0; i < count; ++i) {
     const std::uint32_t b = bodies[i];
-    velocity[b] += (0.5 * dt / mass[b]) * force[b];
-    angular_velocity[b] += (0.5 * dt / inertia[b].x()) * torque[b];
+    s.velocity[b] += (0.5 * dt / s.mass[b]) * s.force[b];
+    s.angular_velocity[b] += (0.5 * dt / s.principal_inertia[b].x()) * s.torque[b];
   }
 }
 
