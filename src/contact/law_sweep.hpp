@@ -10,7 +10,9 @@
 #include "contact/contact_set.hpp"
 #include "contact/laws.hpp"
 
+#include <algorithm>
 #include <cstddef>
+#include <iterator>
 
 namespace cordem::contact {
 
@@ -65,13 +67,17 @@ struct LawBlock {
 };
 
 /// Puts a pair's parameters into lane j. A block mostly sees one pair, so a lane that holds them already (the
-/// same table entry: a World's table does not change) is left as it is.
+/// same table entry: a World's table does not change) is left as it is. A block that serves several Worlds must
+/// forget_pairs() before another World uses it.
 inline void set_pair(LawBlock& b, std::size_t j, const body::PairParams& pair) {
   if (b.pair_of_lane[j] == &pair) return;
   b.pair_of_lane[j] = &pair;
   b.youngs[j] = pair.effective_youngs, b.shear[j] = pair.effective_shear, b.damping_ratio[j] = pair.damping_ratio;
   b.friction[j] = pair.static_friction, b.rolling_friction[j] = pair.rolling_friction;
 }
+
+/// No lane counts as holding any pair's parameters (the next set_pair writes them).
+inline void forget_pairs(LawBlock& b) { std::fill(std::begin(b.pair_of_lane), std::end(b.pair_of_lane), nullptr); }
 
 /// Runs the law on lanes [0, n) of the block (n <= kLawBlock); kinematics: compute the geometry and kinematics
 /// first (see LawBlock); energy: also write the energy terms; results = false (with kinematics, without energy):

@@ -288,6 +288,9 @@ void World::recompute_rows() const {
   const std::size_t n = contacts_.size();
   contact_rows_.resize(n);
   thread_local contact::LawBlock block;  // about 19 KB: not on the stack
+  // The block serves every World this thread steps: another World's pair parameters, whose table may have been
+  // freed and this World's put in its place, must not count as held (contact::set_pair).
+  contact::forget_pairs(block);
   thread_local contact::ContactSet scratch;
   scratch.resize(n);
   scratch.id = contacts_.id;

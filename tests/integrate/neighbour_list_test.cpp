@@ -38,14 +38,15 @@ body::Wall wall(const char* name, auto geometry) {
 // Spheres and clumps at up to 1 m/s and 300 rad/s in a box: a floor and three sides of planes, the x = 0 side a
 // one-sided rectangle with three spheres starting behind it and crossing it, a two-triangle mesh shelf, a solid box
 // obstacle, and a fixed sphere and a fixed clump; gravity. Soft spheres keep the crossing of the side tame.
-integrate::World crowded_box(double skin, int threads, bool results_on_request = false) {
+integrate::World crowded_box(double skin, int threads, bool results_on_request = false,
+                             body::Interaction interaction = {0.5, 0.4, 0.02}) {
   const auto m = testing::make_material(1e7, 0.3, 1200);
   const auto steel = testing::make_material(1e8, 0.3, 7800, "steel");
   const std::vector<Vec3> dumbbell = {Vec3(-0.8 * kRadius, 0, 0), Vec3(0.8 * kRadius, 0, 0)};
   const std::vector<Vec3> triangle = {Vec3(kRadius, 0, 0), Vec3(-0.5 * kRadius, 0.9 * kRadius, 0),
                                       Vec3(-0.5 * kRadius, -0.9 * kRadius, 0)};
   auto world = testing::make_world(
-      {m, steel}, {0.5, 0.4, 0.02},
+      {m, steel}, interaction,
       {testing::sphere_shape(kRadius), testing::sphere_shape(kSmall), testing::clump_shape(dumbbell, {kRadius, kRadius}),
        testing::clump_shape(triangle, {kSmall, kSmall, kRadius})},
       0.05 * body::rayleigh_time_step(kSmall, m), Vec3(0, 0, -9.81), {}, threads,
@@ -231,6 +232,29 @@ TEST(ContactResults, OnRequestAreTheBitsOfResultsKeptEveryStep) {
     expect_same_bits(restored.contacts()[k].normal, replay.contacts()[k].normal, "normal after restore", k);
     expect_same_bits(restored.contacts()[k].tangential, replay.contacts()[k].tangential, "force after restore", k);
     expect_same_bits(restored.contacts()[k].torque_a, replay.contacts()[k].torque_a, "torque after restore", k);
+  }
+}
+
+// The rows of contacts() are recomputed in a block kept per thread, for every World the thread steps: one World's
+// pair parameters must not stay in it for the next (whose table may sit at the freed one's address).
+TEST(ContactResults, OnRequestUseTheirOwnWorldsParameters) {
+  for (int round = 0; round < 3; ++round) {
+    {
+      auto first = crowded_box(-1, 1, true, {0.5, 0.1, 0.0});
+      for (int step = 0; step < 300; ++step) first.step();
+      ASSERT_FALSE(first.contacts().empty());
+    }
+    auto on_request = crowded_box(-1, 1, true, {0.3, 0.9, 0.05});  // first: it may get the freed table's place
+    auto kept = crowded_box(-1, 1, false, {0.3, 0.9, 0.05});
+    for (int step = 0; step < 300; ++step) kept.step(), on_request.step();
+    const auto& a = kept.contacts();
+    const auto& b = on_request.contacts();
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      expect_same_bits(a[k].tangential, b[k].tangential, "tangential force", k);
+      EXPECT_EQ(bits(a[k].normal_damping), bits(b[k].normal_damping));
+      expect_same_bits(a[k].torque_a, b[k].torque_a, "torque a", k);
+    }
   }
 }
 
