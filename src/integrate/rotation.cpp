@@ -119,13 +119,9 @@ Quat richardson_rotate(const Quat& q, const Vec3& angular_momentum, const Vec3& 
 Quat rotate_by(const Quat& q, const Vec3& angular_velocity, double dt) {
   const double angle = angular_velocity.norm() * dt;
   if (angle == 0.0) return q;
-  // Eigen's Quaternion(AngleAxis) (w = cos(angle/2), vec = sin(angle/2) axis) with the library call skipped where
-  // its correctly rounded values are known: below 2^-27, sin(x) = x (x^3/6 < half an ulp of x) and cos(x) = 1
-  // (x^2/2 < half an ulp below 1), which glibc returns too (tested). Most spheres in a packing turn that slowly.
-  const double half = 0.5 * angle;
-  constexpr double kSinIsX = 0x1p-27;
-  double sin_half = half, cos_half = 1.0;
-  if (!(std::abs(half) < kSinIsX)) sin_half = std::sin(half), cos_half = std::cos(half);
+  // Eigen's Quaternion(AngleAxis): w = cos(angle/2), vec = sin(angle/2) axis.
+  double sin_half = 0, cos_half = 0;
+  half_angle_sin_cos(0.5 * angle, sin_half, cos_half);
   const Vec3 vec = sin_half * angular_velocity.normalized();
   const Quat r(cos_half, vec.x(), vec.y(), vec.z());
   return (r * q).normalized();

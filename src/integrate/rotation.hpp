@@ -7,6 +7,8 @@
 
 #include <Eigen/Core>
 
+#include <cmath>
+
 namespace cordem::integrate {
 
 using Quat4 = Eigen::Vector4d;  // (w, x, y, z)
@@ -43,5 +45,16 @@ Vec3 angular_velocity_from_momentum(const Quat& q, const Vec3& angular_momentum,
 
 /// Exact rotation of q by a constant space-frame angular velocity over dt (used for single spheres).
 Quat rotate_by(const Quat& q, const Vec3& angular_velocity, double dt);
+
+/// sin and cos of a rotation's half angle, as std::sin and std::cos give them. Below 2^-27 the correctly rounded
+/// values are x (x^3/6 is under half an ulp of x) and 1 (x^2/2 is under half an ulp below 1), which glibc returns
+/// too (tested), so the library call is skipped: most spheres in a packing turn that slowly.
+inline void half_angle_sin_cos(double half, double& sin_half, double& cos_half) {
+  if (std::abs(half) < 0x1p-27) {
+    sin_half = half, cos_half = 1.0;
+  } else {
+    sin_half = std::sin(half), cos_half = std::cos(half);
+  }
+}
 
 }  // namespace cordem::integrate

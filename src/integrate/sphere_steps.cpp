@@ -3,6 +3,7 @@
 #include "integrate/sphere_steps.hpp"
 
 #include "core/vector_clones.hpp"
+#include "integrate/rotation.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -12,10 +13,6 @@ namespace cordem::integrate {
 namespace {
 
 constexpr std::size_t kLanes = 32;
-
-// rotate_by's sine and cosine are exactly x and 1 below this half angle (rotation.cpp); a lane above it, and
-// only such a lane, calls the library.
-constexpr double kSinIsX = 0x1p-27;
 
 struct SphereLanes {
   alignas(64) double wx[kLanes], wy[kLanes], wz[kLanes];
@@ -34,16 +31,9 @@ struct SphereLanes {
   for (std::size_t j = 0; j < n; ++j) l.angle[j] = length_of(l, j) * dt;
 }
 
-// Scalar: the library call, only where it is needed.
+// Scalar: the library call only in the lanes that turn fast enough to need it (half_angle_sin_cos).
 void sines(SphereLanes& l, std::size_t n) {
-  for (std::size_t j = 0; j < n; ++j) {
-    const double half = 0.5 * l.angle[j];
-    if (std::abs(half) < kSinIsX) {
-      l.sin_half[j] = half, l.cos_half[j] = 1.0;
-    } else {
-      l.sin_half[j] = std::sin(half), l.cos_half[j] = std::cos(half);
-    }
-  }
+  for (std::size_t j = 0; j < n; ++j) half_angle_sin_cos(0.5 * l.angle[j], l.sin_half[j], l.cos_half[j]);
 }
 
 [[gnu::always_inline]] inline void rotate_lanes(SphereLanes& l, std::size_t n) {
@@ -71,17 +61,15 @@ void sines(SphereLanes& l, std::size_t n) {
 
 }  // namespace
 
-// The kicks and the drift are World::first_half's and second_half's expressions on Vec3 (the lanes would cost a
+// The kicks and the drift are World::first_half's and second_half's expressions (the lanes would cost a
 // transposition of 17 values per sphere for four divisions saved). The columns are read from a local copy: Eigen's
 // stores go through SSE types that may alias anything, which made every iteration reload them from `columns`.
 void sphere_first_half(const SphereColumns& columns, const std::uint32_t* bodies, std::size_t count, double dt) {
   const SphereColumns s = columns;
   for (std::size_t i = 0; i < count; ++i) {
     const std::uint32_t b = bodies[i];
-    const double inv_m = 1.0 / s.mass[b];
-    s.velocity[b] += (0.5 * dt * inv_m) * s.force[b];
-    s.position[b] += dt * s.velocity[b];
-    s.angular_velocity[b] += (0.5 * dt / s.principal_inertia[b].x()) * s.torque[b];
+    kick_and_drift(s.position[b], s.velocity[b], s.force[b], s.mass[b], dt);
+    sphere_turn(s.angular_velocity[b], s.torque[b], s.principal_inertia[b].x(), dt);
   }
   rotate_spheres(s.orientation, s.angular_velocity, bodies, count, dt);
 }
@@ -90,8 +78,8 @@ void sphere_second_half(const SphereColumns& columns, const std::uint32_t* bodie
   const SphereColumns s = columns;
   for (std::size_t i = 0; i < count; ++i) {
     const std::uint32_t b = bodies[i];
-    s.velocity[b] += (0.5 * dt / s.mass[b]) * s.force[b];
-    s.angular_velocity[b] += (0.5 * dt / s.principal_inertia[b].x()) * s.torque[b];
+    kick(s.velocity[b], s.force[b], s.mass[b], dt);
+    sphere_turn(s.angular_velocity[b], s.torque[b], s.principal_inertia[b].x(), dt);
   }
 }
 

@@ -13,6 +13,20 @@
 
 namespace cordem::integrate {
 
+/// Velocity Verlet's expressions, shared by World's per-body half steps and the sphere list (one formula, one set
+/// of bits). First half of a translation: v += dt/2 F/m, then x += dt v.
+inline void kick_and_drift(Vec3& position, Vec3& velocity, const Vec3& force, double mass, double dt) {
+  const double inv_m = 1.0 / mass;
+  velocity += (0.5 * dt * inv_m) * force;
+  position += dt * velocity;
+}
+/// Second half of a translation: v += dt/2 F/m.
+inline void kick(Vec3& velocity, const Vec3& force, double mass, double dt) { velocity += (0.5 * dt / mass) * force; }
+/// Half a step of a sphere's turn (isotropic inertia, no gyroscopic term): omega += dt/2 T/I.
+inline void sphere_turn(Vec3& angular_velocity, const Vec3& torque, double moment, double dt) {
+  angular_velocity += (0.5 * dt / moment) * torque;
+}
+
 /// The bodies' columns the sphere steps read and write (body::BodyStore's).
 struct SphereColumns {
   Vec3* position;

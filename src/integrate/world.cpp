@@ -738,13 +738,11 @@ void World::compute_forces() {
 
 void World::first_half(std::size_t b) {
   const double dt = config_.time_step;
-  const double inv_m = 1.0 / bodies_.mass[b];
-  bodies_.velocity[b] += (0.5 * dt * inv_m) * bodies_.force[b];
-  bodies_.position[b] += dt * bodies_.velocity[b];
+  kick_and_drift(bodies_.position[b], bodies_.velocity[b], bodies_.force[b], bodies_.mass[b], dt);
   const Vec3& inertia = bodies_.principal_inertia[b];
-  if (shapes_[bodies_.shape[b]].radius.size() == 1) {
+  if (body_sphere_count_[b] == 1) {
     // Isotropic inertia: no gyroscopic term; orientation only matters for output (spec §4.4).
-    bodies_.angular_velocity[b] += (0.5 * dt / inertia.x()) * bodies_.torque[b];
+    sphere_turn(bodies_.angular_velocity[b], bodies_.torque[b], inertia.x(), dt);
     bodies_.orientation[b] = rotate_by(bodies_.orientation[b], bodies_.angular_velocity[b], dt);
     return;
   }
@@ -774,10 +772,10 @@ void World::first_half(std::size_t b) {
 
 void World::second_half(std::size_t b) {
   const double dt = config_.time_step;
-  bodies_.velocity[b] += (0.5 * dt / bodies_.mass[b]) * bodies_.force[b];
+  kick(bodies_.velocity[b], bodies_.force[b], bodies_.mass[b], dt);
   const Vec3& inertia = bodies_.principal_inertia[b];
-  if (shapes_[bodies_.shape[b]].radius.size() == 1) {
-    bodies_.angular_velocity[b] += (0.5 * dt / inertia.x()) * bodies_.torque[b];
+  if (body_sphere_count_[b] == 1) {
+    sphere_turn(bodies_.angular_velocity[b], bodies_.torque[b], inertia.x(), dt);
     return;
   }
   if (config_.clump_integrator == contact::ClumpIntegrator::no_squish) {
