@@ -198,7 +198,9 @@ def variants(runner, case):
             off, on = runner.ff_sets
             out.append(("cordem", "fast_forward_off", 1, lambda: runner.run_cordem(case, 1, off)))
             out.append(("cordem", "fast_forward_on", 1, lambda: runner.run_cordem(case, 1, on)))
-            if runner.exact_free_flight:
+            if runner.exact_free_flight:  # both forms named: a baseline build may have the other default
+                out.append(("cordem", "per_step_flight", 1,
+                            lambda: runner.run_cordem(case, 1, on + ["simulation.exact_free_flight=false"])))
                 out.append(("cordem", "exact_free_flight", 1,
                             lambda: runner.run_cordem(case, 1, on + ["simulation.exact_free_flight=true"])))
         else:

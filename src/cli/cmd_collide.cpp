@@ -49,6 +49,7 @@ struct CollideOptions {
   bool perturb_set = false;
   double post_window = 2e-3;
   bool no_fast_forward = false;
+  bool per_step_flight = false;
   std::map<std::string, std::string> collision_options;  // scene::collision_options() given on the command line
 };
 
@@ -132,6 +133,7 @@ CollideRun collide(const CollideOptions& o) {
   config.rig.d = o.d_mm * 1e-3;
   config.post_window = o.post_window;
   config.fast_forward = !o.no_fast_forward;
+  config.exact_free_flight = !o.per_step_flight;
   for (const auto& [name, value] : o.collision_options) scene::set_collision_option(config, name, value, "--" + name);
   for (const auto& [v, name] : {std::pair{o.b_mm, "--b"}, {o.c_mm, "--c"}, {o.d_mm, "--d"}})
     if (!(v > 0)) throw InputError(name, 0, "", "must be a positive length (mm)");
@@ -322,7 +324,9 @@ CLI::App* add_collide(CLI::App& app, const std::shared_ptr<CollideOptions>& o) {
   cmd->add_option("--out", o->out, "Folder for collide.json and the first run's collision export (bodies.csv, contacts.csv)");
   cmd->add_flag("--json", o->json, "Print JSON");
   cmd->add_flag("--vtk", o->vtk, "Also write the first run's collision as ParaView frames with the rig's walls into --out");
-  cmd->add_flag("--no-fast-forward", o->no_fast_forward, "Detect contacts at every step of free flight too (same results, more steps)");
+  cmd->add_flag("--no-fast-forward", o->no_fast_forward, "Detect contacts at every step of free flight too (the same results to round-off, more steps)");
+  cmd->add_flag("--per-step-flight", o->per_step_flight,
+                "Free flight replayed step by step, bit-identical to --no-fast-forward, instead of one exact step");
   cmd->add_option("--params", o->params, "Parameters TOML (default: the paper's, built in)");
   cmd->add_option("--template", o->template_csv, "Grain template CSV (x,y,z,r in metres) instead of the wedge grain");
   cmd->add_option("--a", o->a_mm, "Rig: start distance up the plate (mm); with --beta skips the rig search");

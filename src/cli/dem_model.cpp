@@ -150,8 +150,9 @@ calibrate::ForwardModelInfo make_dem_model(const calibrate::ModelContext& ctx) {
     }
     else if (key == "reuse") reuse = flag();
     else if (key == "fast_forward") base.fast_forward = flag();
+    else if (key == "exact_free_flight") base.exact_free_flight = flag();
     else if (scene::is_collision_option(key)) scene::set_collision_option(base, key, value, "--model");
-    else throw InputError("--model", 0, key, "unknown dem option (known: mode=rig|direct, b_mm=..., reuse=0|1, fast_forward=0|1 and the collision-test options of cordem collide: yaw, pitch, pose, scatter-position, ...)");
+    else throw InputError("--model", 0, key, "unknown dem option (known: mode=rig|direct, b_mm=..., reuse=0|1, fast_forward=0|1, exact_free_flight=0|1 and the collision-test options of cordem collide: yaw, pitch, pose, scatter-position, ...)");
   }
   base.mode = mode == "rig" ? scene::CollisionMode::rig : scene::CollisionMode::direct;
   auto model = std::make_shared<DemModel>(base, reuse);
@@ -161,9 +162,12 @@ calibrate::ForwardModelInfo make_dem_model(const calibrate::ModelContext& ctx) {
   };
   // Anything that changes results belongs in the identity (it keys the journal); reuse does not (tested bit-identical).
   // dem-4: w_Y from the camera axis followed frame by frame, and cor_note in every result (issue 14 items 5, 6).
-  info.identity = fmt::format("dem-4;mode={};ff={};b={};grain={};dt={};sample={};post={};{}", mode,
-                              base.fast_forward ? 1 : 0, base.rig.b, base.grain->name, base.materials.time_step,
-                              base.materials.sample_interval, base.post_window, scene::collision_options_identity(base));
+  // dem-5: free flight in one exact step by default (ff=exact; ff=1 the per-step replay, ff=0 none), which changes
+  // some results by round-off (docs/performance.md), so journals of dem-4 are not reused.
+  const char* flight = !base.fast_forward ? "0" : base.exact_free_flight ? "exact" : "1";
+  info.identity = fmt::format("dem-5;mode={};ff={};b={};grain={};dt={};sample={};post={};{}", mode, flight,
+                              base.rig.b, base.grain->name, base.materials.time_step, base.materials.sample_interval,
+                              base.post_window, scene::collision_options_identity(base));
   return info;
 }
 

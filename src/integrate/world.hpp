@@ -43,12 +43,13 @@ struct WorldConfig {
   int threads = 1;
   /// Free-flight fast-forward in advance(): while no contact can start (the real gap between the bodies' sphere
   /// sets and to the walls, against a proven bound of their translation and rotation), the bodies are moved
-  /// without contact detection by the integrator's own steps: bit-identical to fixed steps.
+  /// without contact detection (how: exact_free_flight).
   bool fast_forward = true;
-  /// A fast-forward takes one exact step instead of the per-step replay: the parabola, and a torque-free rotation
-  /// of a clump accurate to round-off where NO_SQUISH's own error per step is below round-off (|omega| dt <= 1e-6;
-  /// a faster clump is replayed). Results agree with fixed steps to round-off, not bit for bit.
-  bool exact_free_flight = false;
+  /// A fast-forward takes one exact step (the default): the parabola, and a torque-free rotation of a clump accurate
+  /// to round-off where NO_SQUISH's own error per step is below round-off (|omega| dt <= 1e-6; a faster clump is
+  /// replayed). Results agree with fixed steps to round-off, not bit for bit. false: the integrator's own steps are
+  /// replayed, bit-identical to fixed steps (what fast_forward = false gives, in fewer force evaluations).
+  bool exact_free_flight = true;
   /// Clearance a fast-forward keeps between bounding spheres, and to walls, when it ends (m); a recorder that
   /// samples by proximity sets its trigger margin here so no sample inside that margin is skipped.
   double fast_forward_margin = 0;

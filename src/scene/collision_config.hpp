@@ -35,7 +35,8 @@ struct CollisionTestConfig {
   /// Centre of the camera window after the grains separate (s): the window is [centre - post_window/2,
   /// centre + post_window/2]. What the paper does not state; the measured calibration identifies it (docs/calibration.md).
   double camera_centre = 1.5e-3;
-  bool fast_forward = true;     // free flight in large exact steps (integrate::WorldConfig::fast_forward)
+  bool fast_forward = true;     // free flight without contact detection (integrate::WorldConfig::fast_forward)
+  bool exact_free_flight = true;  // ... in one exact step; false: replayed step by step (WorldConfig::exact_free_flight)
   /// Mass in the grain-grain and grain-plate dashpots (docs/collision-test.md, "Damping of clump contacts").
   contact::DampingMass damping = contact::DampingMass::edem;
 };

@@ -31,6 +31,7 @@ std::unique_ptr<integrate::World> make_world(const CollisionTestConfig& config) 
   integrate::WorldConfig wc;
   wc.time_step = m.time_step;
   wc.fast_forward = config.fast_forward;
+  wc.exact_free_flight = config.exact_free_flight;
   wc.gravity = Vec3(0, 0, -kGravity);
   wc.contact.damping_mass = config.damping;
   return std::make_unique<integrate::World>(wc, std::vector<body::Material>{m.grain, m.plate}, pairs,

@@ -408,7 +408,7 @@ Scene build_scene(toml::table& doc, const Context& ctx) {
   if (threads < 1 || threads > 4096) sim.fail_at(*sim.node("threads"), "threads", "must be from 1 to 4096");
   config.threads = static_cast<int>(threads);
   config.fast_forward = sim.boolean("fast_forward", true);
-  config.exact_free_flight = sim.boolean("exact_free_flight", false);
+  config.exact_free_flight = sim.boolean("exact_free_flight", true);
   config.track_energy = sim.boolean("energy_budget", false);
   // A scene run reads the contacts at its output samples only (the recorder, the frames).
   config.contact_results_on_request = true;

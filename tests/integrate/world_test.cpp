@@ -21,9 +21,9 @@ constexpr double kEps = std::numeric_limits<double>::epsilon();
 
 const body::Material kMaize = testing::make_material(3.836e8, 0.4, 1164.0, "maize");
 
-integrate::World one_sphere_world(bool fast_forward) {
+integrate::World one_sphere_world(bool fast_forward, bool exact_free_flight = false) {
   return testing::make_world({kMaize}, {0.5, 0.4, 0.0}, {testing::sphere_shape(2e-3)}, 1e-5, Vec3(0, 0, -9.81), {}, 1,
-                             {.fast_forward = fast_forward});
+                             {.fast_forward = fast_forward, .exact_free_flight = exact_free_flight});
 }
 
 TEST(World, OneSphereInFreeFlightFollowsTheBallisticSolution) {
@@ -47,12 +47,13 @@ TEST(World, OneSphereInFreeFlightFollowsTheBallisticSolution) {
   // No torque: the spin stays exactly, and the orientation is the rotation by |w| t about w (rounding of one
   // quaternion product and normalisation per step, a few ulp each).
   EXPECT_EQ(b.angular_velocity[0], w0);
-  const Quat exact(Eigen::AngleAxisd(w0.norm() * t, w0.normalized()));
-  EXPECT_NEAR(std::abs(b.orientation[0].dot(exact)), 1.0, 8.0 * steps * kEps);
-  EXPECT_NEAR(b.orientation[0].angularDistance(exact), 0.0, 1e-9);
+  const Quat exact_orientation(Eigen::AngleAxisd(w0.norm() * t, w0.normalized()));
+  EXPECT_NEAR(std::abs(b.orientation[0].dot(exact_orientation)), 1.0, 8.0 * steps * kEps);
+  EXPECT_NEAR(b.orientation[0].angularDistance(exact_orientation), 0.0, 1e-9);
 
-  // The free-flight fast-forward moves the body by the same updates: the same bits in far fewer force evaluations.
-  auto fast = one_sphere_world(true);
+  // The free-flight fast-forward replayed step by step moves the body by the same updates: the same bits in far
+  // fewer force evaluations.
+  auto fast = one_sphere_world(true, false);
   fast.add_body(0, 0, x0, v0, Quat::Identity(), w0, 1);
   fast.initialize();
   while (fast.steps() < steps) fast.advance(steps - fast.steps());
@@ -61,6 +62,22 @@ TEST(World, OneSphereInFreeFlightFollowsTheBallisticSolution) {
   EXPECT_EQ(fast.bodies().position[0], b.position[0]);
   EXPECT_EQ(fast.bodies().velocity[0], b.velocity[0]);
   EXPECT_EQ(fast.state_hash(), stepped.state_hash());
+
+  // In one exact step per fast-forward (the default): the parabola itself, nearer the analytic solution than the
+  // steps' accumulated rounding, and the rotation by |w| t about w.
+  auto exact = one_sphere_world(true, true);
+  exact.add_body(0, 0, x0, v0, Quat::Identity(), w0, 1);
+  exact.initialize();
+  while (exact.steps() < steps) exact.advance(steps - exact.steps());
+  EXPECT_EQ(exact.steps(), steps);
+  EXPECT_LT(exact.steps_taken(), steps / 10);
+  const auto& e = exact.bodies();
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(e.position[0][k], x[k], 64 * kEps * 0.4) << k;
+    EXPECT_NEAR(e.velocity[0][k], v[k], 64 * kEps * 1.6) << k;
+  }
+  EXPECT_EQ(e.angular_velocity[0], w0);
+  EXPECT_NEAR(e.orientation[0].angularDistance(exact_orientation), 0.0, 1e-9);
 }
 
 TEST(World, ContactsPairExactlyTheOverlappingSpheresOfDifferentBodiesAndTheWall) {

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <limits>
 #include <random>
 
 namespace cordem {
@@ -14,6 +16,7 @@ namespace {
 using testing::make_material;
 
 const body::Material kGrain = make_material(1e8, 0.3, 1200);
+constexpr double kEps = std::numeric_limits<double>::epsilon();
 
 // A clump of 2-6 spheres (0.8-2 mm) scattered over a few millimetres: elongated, flat or compact by chance.
 body::Shape random_clump(std::mt19937_64& rng) {
@@ -48,7 +51,9 @@ struct Case {
   contact::ClumpIntegrator integrator = contact::ClumpIntegrator::no_squish;
 };
 
-integrate::World build(const Case& c, bool fast_forward) {
+// exact_free_flight false: the per-step replay, which must give fixed steps' bits; true: the exact step, which must
+// start every contact at the same step and agree to round-off.
+integrate::World build(const Case& c, bool fast_forward, bool exact_free_flight = false) {
   body::PairTable pairs(2);
   const body::Material wall = testing::rigid_material(0.3);
   for (body::MaterialId a = 0; a < 2; ++a)
@@ -58,6 +63,7 @@ integrate::World build(const Case& c, bool fast_forward) {
   config.time_step = 0.05 * body::rayleigh_time_step(std::min(c.shape_a.min_radius(), c.shape_b.min_radius()), kGrain);
   config.gravity = c.gravity;
   config.fast_forward = fast_forward;
+  config.exact_free_flight = exact_free_flight;
   config.clump_integrator = c.integrator;
   integrate::World world(config, {kGrain, wall}, pairs, {c.shape_a, c.shape_b});
   world.add_body(0, 0, c.xa, c.va, c.qa, c.wa, 0);
@@ -91,6 +97,8 @@ Case random_case(std::mt19937_64& rng, int index) {
   c.wb = 300.0 * u(rng) * random_direction(rng);
   c.qa = random_orientation(rng);
   c.qb = random_orientation(rng);
+  // A quarter spin slowly enough (under 0.3 rad/s) for the exact free flight to rotate them in one step.
+  if (index % 4 == 1) c.wa *= 1e-3, c.wb *= 1e-3;
   c.b_fixed = index % 5 == 4;
   if (c.b_fixed) c.vb = c.wb = Vec3::Zero();
   if (c.ground) {
@@ -109,7 +117,7 @@ std::uint64_t first_contact_step(integrate::World& world, std::uint64_t max_step
 
 TEST(FastForwardGap, FuzzedNearMissesStartEveryContactAtTheFixedStepsStep) {
   std::mt19937_64 rng(20261220);
-  int touched = 0, missed = 0;
+  int touched = 0, missed = 0, exact_flights = 0;
   std::uint64_t taken_ff = 0, taken_fixed = 0;
   for (int index = 0; index < 120; ++index) {
     const Case c = random_case(rng, index);
@@ -119,6 +127,22 @@ TEST(FastForwardGap, FuzzedNearMissesStartEveryContactAtTheFixedStepsStep) {
     ASSERT_EQ(contact_ff, contact_fixed) << "case " << index;
     ASSERT_EQ(ff.state_hash(), fixed.state_hash()) << "case " << index;
     (contact_fixed ? touched : missed) += 1;
+    // The exact free flight (one step per fast-forward) misses no contact either and starts it at the same step,
+    // the bodies where fixed steps have them to round-off (4 ulps of the coordinates per step). Positions and
+    // orientations only: the velocities already hold the first half kick of the new contact, whose force at an
+    // overlap of nanometres magnifies any round-off of the positions.
+    auto exact = build(c, true, true);
+    ASSERT_EQ(first_contact_step(exact, horizon), contact_fixed) << "case " << index;
+    const double steps = static_cast<double>(fixed.steps()), ulps = 4.0 * steps * kEps;
+    for (std::size_t b = 0; b < 2; ++b) {
+      const auto& e = exact.bodies();
+      const auto& f = fixed.bodies();
+      ASSERT_LE((e.position[b] - f.position[b]).norm(), ulps * (f.position[b].norm() + 0.1)) << "case " << index;
+      ASSERT_LE(std::min((e.orientation[b].coeffs() - f.orientation[b].coeffs()).norm(),
+                         (e.orientation[b].coeffs() + f.orientation[b].coeffs()).norm()), ulps)
+          << "case " << index;
+    }
+    exact_flights += exact.steps_taken() < fixed.steps_taken() / 4 && contact_fixed != 1;
     // Through the contact (if any) and on to the end: the same bits.
     ff.run_until(horizon * ff.config().time_step);
     fixed.run_until(horizon * fixed.config().time_step);
@@ -131,6 +155,7 @@ TEST(FastForwardGap, FuzzedNearMissesStartEveryContactAtTheFixedStepsStep) {
   EXPECT_GT(touched, 20);
   EXPECT_GT(missed, 20);
   EXPECT_LT(taken_ff * 3, taken_fixed);
+  EXPECT_GT(exact_flights, 20);
 }
 
 TEST(FastForwardGap, ClumpsSideBySideWithOverlappingBoundsFlyWithoutContactDetection) {

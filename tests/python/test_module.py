@@ -80,10 +80,14 @@ class Collide(Scratch):
         assert_same(self, r, expected)
         self.assertEqual(r["input"]["repeats"], 2)
         self.assertEqual(sorted(r["cor"]["energetic"]), ["mean", "sd", "valid"])
-        # Fast-forward changes no result, only the number of steps (docs/scene-format.md).
-        plain = cordem.collide(**{**kwargs, "no_fast_forward": False})
-        assert_same(self, plain["cor"], r["cor"])
-        assert_same(self, plain["post"], r["post"])
+        # Fast-forward replayed step by step changes no result, only the number of steps (docs/scene-format.md);
+        # the default exact free flight agrees to round-off.
+        replayed = cordem.collide(**{**kwargs, "no_fast_forward": False, "per_step_flight": True})
+        assert_same(self, replayed["cor"], r["cor"])
+        assert_same(self, replayed["post"], r["post"])
+        exact = cordem.collide(**{**kwargs, "no_fast_forward": False})
+        for key in ("mean", "sd"):
+            self.assertAlmostEqual(exact["cor"]["energetic"][key], r["cor"]["energetic"][key], delta=1e-12)
 
     def test_bad_input_raises_the_command_lines_message(self):
         cases = [

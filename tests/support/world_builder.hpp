@@ -44,6 +44,7 @@ inline body::Shape clump_shape(const std::vector<Vec3>& centers, const std::vect
 /// as the neighbour skin in metres without a warning.
 struct EngineSwitches {
   bool fast_forward = true;
+  bool exact_free_flight = true;  // WorldConfig::exact_free_flight
   double neighbour_skin = -1;  // WorldConfig::neighbour_skin
   bool track_energy = false;
   bool contact_results_on_request = false;  // WorldConfig::contact_results_on_request
@@ -64,6 +65,7 @@ inline integrate::World make_world(const std::vector<body::Material>& materials,
   config.contact = options;
   config.threads = threads;
   config.fast_forward = switches.fast_forward;
+  config.exact_free_flight = switches.exact_free_flight;
   config.neighbour_skin = switches.neighbour_skin;
   config.track_energy = switches.track_energy;
   config.contact_results_on_request = switches.contact_results_on_request;
