@@ -46,12 +46,19 @@ Vec3 angular_velocity_from_momentum(const Quat& q, const Vec3& angular_momentum,
 /// Exact rotation of q by a constant space-frame angular velocity over dt (used for single spheres).
 Quat rotate_by(const Quat& q, const Vec3& angular_velocity, double dt);
 
-/// sin and cos of a rotation's half angle, as std::sin and std::cos give them. Below 2^-27 the correctly rounded
-/// values are x (x^3/6 is under half an ulp of x) and 1 (x^2/2 is under half an ulp below 1), which glibc returns
-/// too (tested), so the library call is skipped: most spheres in a packing turn that slowly.
+/// Below this half angle the sine and cosine are known without the library (half_angle_sin_cos).
+inline constexpr double kKnownSinCosBelow = 0x1p-26;
+
+/// sin and cos of a rotation's half angle, as std::sin and std::cos give them, without the library call where its
+/// values are known: most spheres in a packing turn slowly. Below 2^-26 they are x and 1 - fl(x^2) / 2. Below 2^-27
+/// these are the correctly rounded values, x (x^3/6 is under half an ulp of x) and 1 (fl(x^2) / 2 is under half an
+/// ulp below 1), which glibc returns too. In [2^-27, 2^-26) glibc's sin still returns x (its first branch; sincos's
+/// polynomial rounds to x as well), and its cos is the Taylor polynomial at the table's zero entry, where every term
+/// beyond x^2/2 rounds away: 1 - fl(x^2) / 2, rounded once, with fused multiply-adds or without. Tested against the
+/// library, at random and around the point where that cosine changes from 1 - 2^-53 to 1.
 inline void half_angle_sin_cos(double half, double& sin_half, double& cos_half) {
-  if (std::abs(half) < 0x1p-27) {
-    sin_half = half, cos_half = 1.0;
+  if (std::abs(half) < kKnownSinCosBelow) {
+    sin_half = half, cos_half = 1.0 - (half * half) * 0.5;
   } else {
     sin_half = std::sin(half), cos_half = std::cos(half);
   }

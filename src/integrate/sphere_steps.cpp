@@ -31,9 +31,19 @@ struct SphereLanes {
   for (std::size_t j = 0; j < n; ++j) l.angle[j] = length_of(l, j) * dt;
 }
 
-// Scalar: the library call only in the lanes that turn fast enough to need it (half_angle_sin_cos).
-void sines(SphereLanes& l, std::size_t n) {
-  for (std::size_t j = 0; j < n; ++j) half_angle_sin_cos(0.5 * l.angle[j], l.sin_half[j], l.cos_half[j]);
+// half_angle_sin_cos in lanes: the known values in vector code, then the library call only in the lanes that turn
+// fast enough to need it (a few per cent in a packing), so no lane branches on its angle.
+[[gnu::always_inline]] inline void sines(SphereLanes& l, std::size_t n) {
+  bool any_fast = false;
+  for (std::size_t j = 0; j < n; ++j) {
+    const double half = 0.5 * l.angle[j];
+    l.sin_half[j] = half;
+    l.cos_half[j] = 1.0 - (half * half) * 0.5;
+    any_fast |= !(std::abs(half) < kKnownSinCosBelow);
+  }
+  if (!any_fast) return;
+  for (std::size_t j = 0; j < n; ++j)
+    if (!(std::abs(0.5 * l.angle[j]) < kKnownSinCosBelow)) half_angle_sin_cos(0.5 * l.angle[j], l.sin_half[j], l.cos_half[j]);
 }
 
 [[gnu::always_inline]] inline void rotate_lanes(SphereLanes& l, std::size_t n) {

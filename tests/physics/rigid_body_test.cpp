@@ -211,25 +211,61 @@ TEST(SphereRotation, TinyHalfAnglesHaveSineXAndCosineOne) {
     EXPECT_EQ(std::sin(below), below) << below;
     EXPECT_EQ(std::cos(below), 1.0) << below;
     EXPECT_EQ(std::sin(-below), -below) << below;
+    EXPECT_EQ(1.0 - (below * below) * 0.5, 1.0) << below;  // the form half_angle_sin_cos uses below 2^-26
+    double s = 0, c = 0;
+    integrate::half_angle_sin_cos(below, s, c);
+    EXPECT_EQ(s, below) << below;
+    EXPECT_EQ(c, 1.0) << below;
   }
+}
+
+TEST(SphereRotation, SmallHalfAnglesHaveSineXAndCosineOneLessHalfTheSquare) {
+  // [2^-27, 2^-26): sin x = x and cos x = 1 - fl(x^2)/2 (integrate::half_angle_sin_cos), this libm's bits.
+  const auto check = [](double x) {
+    for (const double v : {x, -x}) {
+      ASSERT_EQ(std::sin(v), v) << v;
+      ASSERT_EQ(std::cos(v), 1.0 - (v * v) * 0.5) << v;
+      double s = 0, c = 0;
+      integrate::half_angle_sin_cos(v, s, c);
+      ASSERT_EQ(s, std::sin(v)) << v;
+      ASSERT_EQ(c, std::cos(v)) << v;
+    }
+  };
+  std::mt19937_64 rng(27);
+  std::uniform_real_distribution<double> mantissa(1.0, 2.0);
+  for (int i = 0; i < 1000000; ++i) check(0x1p-27 * mantissa(rng));
+  // Every double within 2^18 ulps of the point (x^2 = 2^-53) where the cosine's rounding changes, and the ends.
+  int ones = 0, below_one = 0;
+  double x = std::sqrt(0x1p-53);
+  for (int k = 0; k < (1 << 18); ++k) x = std::nextafter(x, 0.0);
+  for (int k = 0; k < (1 << 19); ++k, x = std::nextafter(x, 1.0)) {
+    check(x);
+    (std::cos(x) == 1.0 ? ones : below_one) += 1;
+  }
+  EXPECT_GT(ones, 1000);  // both roundings met
+  EXPECT_GT(below_one, 1000);
+  check(0x1p-27);
+  check(std::nextafter(0x1p-26, 0.0));
 }
 
 TEST(SphereRotation, IsEigensAngleAxisRotationBitForBit) {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> unit(-1.0, 1.0), exponent(-20.0, 3.0);
-  int slow = 0;
+  int slow = 0, small = 0;
   for (int i = 0; i < 200000; ++i) {
     const Vec3 omega = Vec3(unit(rng), unit(rng), unit(rng)) * std::pow(10.0, exponent(rng));
     const Quat q = Quat(unit(rng), unit(rng), unit(rng), unit(rng)).normalized();
     const double dt = 1e-6 * (1.5 + unit(rng));
     const double angle = omega.norm() * dt;
     slow += 0.5 * angle >= 0x1p-27;
+    small += 0.5 * angle >= 0x1p-27 && 0.5 * angle < 0x1p-26;
     const Quat expected = (Quat(Eigen::AngleAxisd(angle, omega.normalized())) * q).normalized();
     const Quat got = integrate::rotate_by(q, omega, dt);
     ASSERT_EQ(got.coeffs(), expected.coeffs()) << "omega " << omega.transpose() << " dt " << dt;
   }
-  EXPECT_GT(slow, 10000);  // both branches taken
+  EXPECT_GT(slow, 10000);  // every branch taken
   EXPECT_LT(slow, 190000);
+  EXPECT_GT(small, 500);
 }
 
 TEST(SphereRotation, ManySpheresAtOnceGiveTheBitsOfOneAtATime) {
