@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 namespace cordem::integrate {
 
@@ -76,11 +77,24 @@ struct SphereLanes {
 // stores go through SSE types that may alias anything, which made every iteration reload them from `columns`.
 void sphere_first_half(const SphereColumns& columns, const std::uint32_t* bodies, std::size_t count, double dt) {
   const SphereColumns s = columns;
-  for (std::size_t i = 0; i < count; ++i) {
-    const std::uint32_t b = bodies[i];
-    kick_and_drift(s.position[b], s.velocity[b], s.force[b], s.mass[b], dt);
-    sphere_turn(s.angular_velocity[b], s.torque[b], s.principal_inertia[b].x(), dt);
-  }
+  const auto steps = [&](auto keep, auto place) {
+    for (std::size_t i = 0; i < count; ++i) {
+      const std::uint32_t b = bodies[i];
+      kick_and_drift(s.position[b], s.velocity[b], s.force[b], s.mass[b], dt);
+      sphere_turn(s.angular_velocity[b], s.torque[b], s.principal_inertia[b].x(), dt);
+      if constexpr (decltype(keep)::value) s.kept_velocity[b] = s.velocity[b], s.kept_angular_velocity[b] = s.angular_velocity[b];
+      if constexpr (decltype(place)::value) s.sphere_centre[s.first_sphere[b]] = s.position[b];
+    }
+  };
+  const bool keep = s.kept_velocity != nullptr, place = s.sphere_centre != nullptr;
+  if (keep && place)
+    steps(std::true_type{}, std::true_type{});
+  else if (keep)
+    steps(std::true_type{}, std::false_type{});
+  else if (place)
+    steps(std::false_type{}, std::true_type{});
+  else
+    steps(std::false_type{}, std::false_type{});
   rotate_spheres(s.orientation, s.angular_velocity, bodies, count, dt);
 }
 

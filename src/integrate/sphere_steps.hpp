@@ -37,9 +37,16 @@ struct SphereColumns {
   const Vec3* torque;
   const double* mass;
   const Vec3* principal_inertia;  // isotropic: x is the moment
+  /// Where given, the first half also writes the velocities it leaves (those the contact evaluation sees).
+  Vec3* kept_velocity = nullptr;
+  Vec3* kept_angular_velocity = nullptr;
+  /// Where given, the first half also places each sphere (at its body's centre): sphere_centre[first_sphere[b]].
+  Vec3* sphere_centre = nullptr;
+  const std::uint32_t* first_sphere = nullptr;
 };
 
-/// First half step of spheres bodies[0..count): v += dt/2 F/m, x += dt v, omega += dt/2 T/I, then the rotation.
+/// First half step of spheres bodies[0..count): v += dt/2 F/m, x += dt v, omega += dt/2 T/I, then the rotation;
+/// v and omega also into the kept columns, x into the sphere centres, where given.
 void sphere_first_half(const SphereColumns& s, const std::uint32_t* bodies, std::size_t count, double dt);
 
 /// Second half step: v += dt/2 F/m, omega += dt/2 T/I.

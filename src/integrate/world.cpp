@@ -117,18 +117,20 @@ void World::initialize() {
   initialized_ = true;
 }
 
+void World::place_spheres(std::size_t b) {
+  const std::uint32_t first = body_first_sphere_[b];
+  if (sphere_at_centre_[b]) {
+    sphere_center_[first] = bodies_.position[b];
+    return;
+  }
+  const body::Shape& s = shapes_[bodies_.shape[b]];
+  const Mat3 r = bodies_.orientation[b].toRotationMatrix();
+  for (std::size_t k = 0; k < s.radius.size(); ++k)
+    sphere_center_[first + k] = bodies_.position[b] + r * s.local_center[k];
+}
+
 void World::update_spheres() {
-  parallel_for(config_.threads, bodies_.size(), kParallelBodies, [&](std::size_t b) {
-    const std::uint32_t first = body_first_sphere_[b];
-    if (sphere_at_centre_[b]) {
-      sphere_center_[first] = bodies_.position[b];
-      return;
-    }
-    const body::Shape& s = shapes_[bodies_.shape[b]];
-    const Mat3 r = bodies_.orientation[b].toRotationMatrix();
-    for (std::size_t k = 0; k < s.radius.size(); ++k)
-      sphere_center_[first + k] = bodies_.position[b] + r * s.local_center[k];
-  });
+  parallel_for(config_.threads, bodies_.size(), kParallelBodies, [&](std::size_t b) { place_spheres(b); });
 }
 
 void World::add_sphere_pairs(std::uint32_t bi, std::uint32_t bj) {
@@ -729,10 +731,11 @@ void World::compute_forces() {
   }
   find_contacts();
   // Recomputing no contact needs no velocities (a scene in free flight copies nothing).
-  if (results_on_request_ && !contacts_.empty()) {
+  if (results_on_request_ && !contacts_.empty() && !velocities_kept_) {
     evaluated_velocity_.assign(bodies_.velocity.begin(), bodies_.velocity.end());
     evaluated_angular_velocity_.assign(bodies_.angular_velocity.begin(), bodies_.angular_velocity.end());
   }
+  velocities_kept_ = false;
   evaluate_contacts();  // adds the contact forces and torques
 }
 
@@ -799,19 +802,32 @@ void World::list_moving_bodies() {
   listed_fixed_ = bodies_.fixed;
   free_spheres_.clear();
   other_moving_bodies_.clear();
+  fixed_bodies_.clear();
   for (std::uint32_t b = 0; b < bodies_.size(); ++b)
-    if (!bodies_.fixed[b]) (body_sphere_count_[b] == 1 ? free_spheres_ : other_moving_bodies_).push_back(b);
+    (bodies_.fixed[b] ? fixed_bodies_ : sphere_at_centre_[b] ? free_spheres_ : other_moving_bodies_).push_back(b);
 }
 
 template <class SphereStep, class BodyStep>
-void World::half_step(const SphereStep& spheres, const BodyStep& body) {
-  parallel_for(config_.threads, other_moving_bodies_.size(), kParallelBodies,
-               [&](std::size_t i) { body(other_moving_bodies_[i]); });
+void World::half_step(const SphereStep& spheres, const BodyStep& body, bool keep_velocities, bool place) {
+  parallel_for(config_.threads, other_moving_bodies_.size(), kParallelBodies, [&](std::size_t i) {
+    const std::uint32_t b = other_moving_bodies_[i];
+    body(b);
+    if (keep_velocities) evaluated_velocity_[b] = bodies_.velocity[b], evaluated_angular_velocity_[b] = bodies_.angular_velocity[b];
+    if (place) place_spheres(b);
+  });
   // Each body's step is its own: chunks in any order and on any thread give the same bits.
-  const integrate::SphereColumns columns{bodies_.position.data(),         bodies_.velocity.data(),
-                                         bodies_.angular_velocity.data(), bodies_.orientation.data(),
-                                         bodies_.force.data(),            bodies_.torque.data(),
-                                         bodies_.mass.data(),             bodies_.principal_inertia.data()};
+  integrate::SphereColumns columns{bodies_.position.data(),         bodies_.velocity.data(),
+                                   bodies_.angular_velocity.data(), bodies_.orientation.data(),
+                                   bodies_.force.data(),            bodies_.torque.data(),
+                                   bodies_.mass.data(),             bodies_.principal_inertia.data()};
+  if (keep_velocities) {
+    columns.kept_velocity = evaluated_velocity_.data();
+    columns.kept_angular_velocity = evaluated_angular_velocity_.data();
+  }
+  if (place) {
+    columns.sphere_centre = sphere_center_.data();
+    columns.first_sphere = body_first_sphere_.data();
+  }
   const std::size_t n = free_spheres_.size(), chunks = (n + kParallelBodies - 1) / kParallelBodies;
   parallel_for(config_.threads, chunks, 2, [&](std::size_t c) {
     const std::size_t begin = c * kParallelBodies;
@@ -824,10 +840,21 @@ void World::step() {
   // Free single spheres take their steps in vector lanes (sphere_steps.hpp), the same arithmetic as first_half and
   // second_half.
   list_moving_bodies();
-  half_step(sphere_first_half, [&](std::uint32_t b) { first_half(b); });
-  update_spheres();
+  // With contact results on request, the evaluation's velocities are kept as the first half writes them (instead
+  // of a copy of every body's afterwards); fixed bodies keep whatever velocity they were given.
+  velocities_kept_ = results_on_request_;
+  if (velocities_kept_) {
+    evaluated_velocity_.resize(bodies_.size());
+    evaluated_angular_velocity_.resize(bodies_.size());
+    for (const std::uint32_t b : fixed_bodies_)
+      evaluated_velocity_[b] = bodies_.velocity[b], evaluated_angular_velocity_[b] = bodies_.angular_velocity[b];
+  }
+  // The first half also places the moved bodies' spheres; a fixed body's are placed again, as a caller may have
+  // moved it.
+  half_step(sphere_first_half, [&](std::uint32_t b) { first_half(b); }, velocities_kept_, true);
+  for (const std::uint32_t b : fixed_bodies_) place_spheres(b);
   compute_forces();
-  half_step(sphere_second_half, [&](std::uint32_t b) { second_half(b); });
+  half_step(sphere_second_half, [&](std::uint32_t b) { second_half(b); }, false, false);
   if (config_.track_energy) {
     account_energy(!energy_primed_);
     energy_primed_ = true;

@@ -167,6 +167,7 @@ class World {
 
  private:
   void update_spheres();
+  void place_spheres(std::size_t body);  // body's sphere centres from its pose
   void compute_forces();
   void find_contacts();
   /// Appends the keys of the touching sphere pairs of two bodies whose bounding spheres overlap.
@@ -220,7 +221,7 @@ class World {
   void list_moving_bodies();
   /// One half step of every moving body: the spheres' in lanes, each other body's by body_step.
   template <class SphereStep, class BodyStep>
-  void half_step(const SphereStep& spheres, const BodyStep& body_step);
+  void half_step(const SphereStep& spheres, const BodyStep& body_step, bool keep_velocities, bool place);
 
   WorldConfig config_;
   contact::ContactLaw law_;  // config_.contact as a law, chosen once
@@ -239,7 +240,7 @@ class World {
   std::vector<std::uint32_t> body_first_sphere_;
   std::vector<double> body_bound_;  // bounding-sphere radius about the centre of mass, per body
   std::vector<std::uint32_t> body_sphere_count_;
-  std::vector<std::uint32_t> free_spheres_, other_moving_bodies_;  // list_moving_bodies()
+  std::vector<std::uint32_t> free_spheres_, other_moving_bodies_, fixed_bodies_;  // list_moving_bodies()
   std::vector<char> listed_fixed_;                                  // the fixed flags the lists were made from
   std::vector<char> sphere_at_centre_;  // 1: one sphere, at the centre of mass
   std::vector<char> centred_sphere_;  // 1: one sphere, at the centre of mass, of the bounding radius
@@ -263,6 +264,8 @@ class World {
   bool results_on_request_ = false;
   bool results_kept_ = true;
   std::vector<Vec3> evaluated_velocity_, evaluated_angular_velocity_;
+  // step()'s first half wrote them as it moved the bodies, so compute_forces() need not copy them.
+  bool velocities_kept_ = false;
   std::vector<contact::ContactEnergy> energy_, next_energy_;  // parallel to contacts_, and scratch for the merge
   contact::EnergyAccount ended_energy_;
   std::vector<double> rotation_error_;  // per body
