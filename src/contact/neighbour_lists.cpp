@@ -17,10 +17,13 @@ bool NeighbourLists::stale(const std::vector<Vec3>& positions, std::size_t wall_
   if (!built_ || built_position_.size() != positions.size() || built_walls_ != wall_count) return true;
   const double limit = 0.5 * kSkinUse * skin_;
   const double limit2 = limit * limit;
-  // Written so that a NaN displacement counts as stale: the rebuild's grid then reports the diverged state.
-  for (std::size_t b = 0; b < positions.size(); ++b)
-    if (!((positions[b] - built_position_[b]).squaredNorm() < limit2)) return true;
-  return false;
+  // Written so that a NaN displacement counts as stale: the rebuild's grid then reports the diverged state. No early
+  // exit: the lists are mostly fresh, and a loop without one is vector code.
+  const Vec3* const now = positions.data();
+  const Vec3* const then = built_position_.data();
+  bool fresh = true;
+  for (std::size_t b = 0; b < positions.size(); ++b) fresh &= (now[b] - then[b]).squaredNorm() < limit2;
+  return !fresh;
 }
 
 // Why the lists cannot miss a contact. A pair (i, j) left out had |X_i - X_j| >= B_i + B_j + skin at the build

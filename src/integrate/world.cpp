@@ -74,6 +74,7 @@ std::size_t World::add_body(body::TemplateId shape, body::MaterialId material, c
   body_bound_.push_back(s.bounding_radius);
   body_sphere_count_.push_back(static_cast<std::uint32_t>(s.radius.size()));
   sphere_at_centre_.push_back(s.radius.size() == 1 && s.local_center[0].isZero());
+  if (!sphere_at_centre_.back()) ++bodies_off_centre_;
   centred_sphere_.push_back(sphere_at_centre_.back() && s.bounding_radius == s.radius[0]);
   for (std::size_t k = 0; k < s.radius.size(); ++k) {
     sphere_center_.push_back(position + bodies_.orientation[i] * s.local_center[k]);
@@ -484,10 +485,12 @@ void World::gather_raw(std::size_t begin, std::size_t end, contact::LawBlock& b,
   const contact::ContactId* ids = c.id.data() + begin;
   // Single spheres at their bodies' centres (update_spheres() copies the position): their centres of mass are
   // their centres, which the sweep then reads for both.
+  // Where every body is such a sphere, so is every block (a packing of spheres): nothing to look up.
   char centred = 1;
-  for (std::size_t j = 0; j < n; ++j)
-    centred &= sphere_at_centre_[sphere_body_[ids[j].sphere_a]] &
-               (ids[j].wall >= 0 || sphere_at_centre_[sphere_body_[ids[j].sphere_b]]);
+  if (bodies_off_centre_ > 0)
+    for (std::size_t j = 0; j < n; ++j)
+      centred &= sphere_at_centre_[sphere_body_[ids[j].sphere_a]] &
+                 (ids[j].wall >= 0 || sphere_at_centre_[sphere_body_[ids[j].sphere_b]]);
   b.centred = centred != 0;
   for (std::size_t j = 0; j < n; ++j) {
     const std::uint32_t sa = ids[j].sphere_a, ba = sphere_body_[sa];
