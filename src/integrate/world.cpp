@@ -76,6 +76,7 @@ std::size_t World::add_body(body::TemplateId shape, body::MaterialId material, c
   sphere_at_centre_.push_back(s.radius.size() == 1 && s.local_center[0].isZero());
   if (!sphere_at_centre_.back()) ++bodies_off_centre_;
   centred_sphere_.push_back(sphere_at_centre_.back() && s.bounding_radius == s.radius[0]);
+  if (!centred_sphere_.back()) ++bodies_not_centred_spheres_;
   for (std::size_t k = 0; k < s.radius.size(); ++k) {
     sphere_center_.push_back(position + bodies_.orientation[i] * s.local_center[k]);
     sphere_radius_.push_back(s.radius[k]);
@@ -172,15 +173,31 @@ void World::find_contacts() {
   // not, and kept by advancing the count: no branch on an unpredictable test.
   sphere_pair_keys_.resize(candidates.size());
   std::size_t sphere_pairs = 0;
-  for (const auto& [bi, bj] : candidates) {
-    if (bodies_.fixed[bi] && bodies_.fixed[bj]) continue;
-    const double reach = body_bound_[bi] + body_bound_[bj];
-    const bool touching = !((bodies_.position[bi] - bodies_.position[bj]).squaredNorm() >= reach * reach);
-    if (centred_sphere_[bi] && centred_sphere_[bj]) {
-      sphere_pair_keys_[sphere_pairs] = {-1, body_first_sphere_[bi], body_first_sphere_[bj]};
+  list_moving_bodies();
+  if (bodies_not_centred_spheres_ == 0 && fixed_bodies_.empty()) {
+    // A packing of such spheres, none fixed: the loop below without its per-pair lookups, from locals (Eigen's
+    // stores may alias anything).
+    const Vec3* const position = bodies_.position.data();
+    const double* const bound = body_bound_.data();
+    const std::uint32_t* const first = body_first_sphere_.data();
+    contact::ContactId* const keys = sphere_pair_keys_.data();
+    for (const auto& [bi, bj] : candidates) {
+      const double reach = bound[bi] + bound[bj];
+      const bool touching = !((position[bi] - position[bj]).squaredNorm() >= reach * reach);
+      keys[sphere_pairs] = {-1, first[bi], first[bj]};
       sphere_pairs += touching ? 1 : 0;
-    } else if (touching) {
-      add_sphere_pairs(bi, bj);
+    }
+  } else {
+    for (const auto& [bi, bj] : candidates) {
+      if (bodies_.fixed[bi] && bodies_.fixed[bj]) continue;
+      const double reach = body_bound_[bi] + body_bound_[bj];
+      const bool touching = !((bodies_.position[bi] - bodies_.position[bj]).squaredNorm() >= reach * reach);
+      if (centred_sphere_[bi] && centred_sphere_[bj]) {
+        sphere_pair_keys_[sphere_pairs] = {-1, body_first_sphere_[bi], body_first_sphere_[bj]};
+        sphere_pairs += touching ? 1 : 0;
+      } else if (touching) {
+        add_sphere_pairs(bi, bj);
+      }
     }
   }
   // Spheres of lower bodies have lower indices, so pairs of single spheres are in (a, b) order already; a clump's

@@ -244,6 +244,7 @@ class World {
   std::vector<char> listed_fixed_;                                  // the fixed flags the lists were made from
   std::vector<char> sphere_at_centre_;  // 1: one sphere, at the centre of mass
   std::size_t bodies_off_centre_ = 0;   // bodies that are not such a sphere
+  std::size_t bodies_not_centred_spheres_ = 0;  // nor such a sphere whose bound is its radius (centred_sphere_)
   std::vector<char> centred_sphere_;  // 1: one sphere, at the centre of mass, of the bounding radius
   double cell_size_ = 0;
   std::vector<std::uint32_t> reaching_a_, reaching_b_;  // scratch of add_sphere_pairs
