@@ -77,13 +77,18 @@ struct SphereLanes {
 // stores go through SSE types that may alias anything, which made every iteration reload them from `columns`.
 void sphere_first_half(const SphereColumns& columns, const std::uint32_t* bodies, std::size_t count, double dt) {
   const SphereColumns s = columns;
+  const Vec3 gravity = s.gravity != nullptr ? *s.gravity : Vec3::Zero();
   const auto steps = [&](auto keep, auto place) {
     for (std::size_t i = 0; i < count; ++i) {
       const std::uint32_t b = bodies[i];
       kick_and_drift(s.position[b], s.velocity[b], s.force[b], s.mass[b], dt);
       sphere_turn(s.angular_velocity[b], s.torque[b], s.principal_inertia[b].x(), dt);
       if constexpr (decltype(keep)::value) s.kept_velocity[b] = s.velocity[b], s.kept_angular_velocity[b] = s.angular_velocity[b];
-      if constexpr (decltype(place)::value) s.sphere_centre[s.first_sphere[b]] = s.position[b];
+      if constexpr (decltype(place)::value) {
+        s.sphere_centre[s.first_sphere[b]] = s.position[b];
+        s.force[b] = s.mass[b] * gravity;
+        s.torque[b].setZero();
+      }
     }
   };
   const bool keep = s.kept_velocity != nullptr, place = s.sphere_centre != nullptr;

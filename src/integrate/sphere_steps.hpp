@@ -33,20 +33,22 @@ struct SphereColumns {
   Vec3* velocity;
   Vec3* angular_velocity;
   Quat* orientation;
-  const Vec3* force;
-  const Vec3* torque;
+  Vec3* force;
+  Vec3* torque;
   const double* mass;
   const Vec3* principal_inertia;  // isotropic: x is the moment
   /// Where given, the first half also writes the velocities it leaves (those the contact evaluation sees).
   Vec3* kept_velocity = nullptr;
   Vec3* kept_angular_velocity = nullptr;
-  /// Where given, the first half also places each sphere (at its body's centre): sphere_centre[first_sphere[b]].
+  /// Where given, the first half also places each sphere (at its body's centre): sphere_centre[first_sphere[b]],
+  /// and, once the kicks have used them, sets the force to the weight m g and the torque to zero.
   Vec3* sphere_centre = nullptr;
   const std::uint32_t* first_sphere = nullptr;
+  const Vec3* gravity = nullptr;
 };
 
 /// First half step of spheres bodies[0..count): v += dt/2 F/m, x += dt v, omega += dt/2 T/I, then the rotation;
-/// v and omega also into the kept columns, x into the sphere centres, where given.
+/// v and omega also into the kept columns where given; x into the sphere centres, with the loads reset, where given.
 void sphere_first_half(const SphereColumns& s, const std::uint32_t* bodies, std::size_t count, double dt);
 
 /// Second half step: v += dt/2 F/m, omega += dt/2 T/I.

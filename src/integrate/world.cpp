@@ -745,10 +745,12 @@ EnergyBudget World::energy_budget() const {
 }
 
 void World::compute_forces() {
-  for (std::size_t b = 0; b < bodies_.size(); ++b) {
-    bodies_.force[b] = bodies_.mass[b] * config_.gravity;
-    bodies_.torque[b].setZero();
-  }
+  if (!forces_reset_)
+    for (std::size_t b = 0; b < bodies_.size(); ++b) {
+      bodies_.force[b] = bodies_.mass[b] * config_.gravity;
+      bodies_.torque[b].setZero();
+    }
+  forces_reset_ = false;
   find_contacts();
   // Recomputing no contact needs no velocities (a scene in free flight copies nothing).
   if (results_on_request_ && !contacts_.empty() && !velocities_kept_) {
@@ -833,7 +835,11 @@ void World::half_step(const SphereStep& spheres, const BodyStep& body, bool keep
     const std::uint32_t b = other_moving_bodies_[i];
     body(b);
     if (keep_velocities) evaluated_velocity_[b] = bodies_.velocity[b], evaluated_angular_velocity_[b] = bodies_.angular_velocity[b];
-    if (place) place_spheres(b);
+    if (place) {
+      place_spheres(b);
+      bodies_.force[b] = bodies_.mass[b] * config_.gravity;
+      bodies_.torque[b].setZero();
+    }
   });
   // Each body's step is its own: chunks in any order and on any thread give the same bits.
   integrate::SphereColumns columns{bodies_.position.data(),         bodies_.velocity.data(),
@@ -847,6 +853,7 @@ void World::half_step(const SphereStep& spheres, const BodyStep& body, bool keep
   if (place) {
     columns.sphere_centre = sphere_center_.data();
     columns.first_sphere = body_first_sphere_.data();
+    columns.gravity = &config_.gravity;
   }
   const std::size_t n = free_spheres_.size(), chunks = (n + kParallelBodies - 1) / kParallelBodies;
   parallel_for(config_.threads, chunks, 2, [&](std::size_t c) {
@@ -869,10 +876,15 @@ void World::step() {
     for (const std::uint32_t b : fixed_bodies_)
       evaluated_velocity_[b] = bodies_.velocity[b], evaluated_angular_velocity_[b] = bodies_.angular_velocity[b];
   }
-  // The first half also places the moved bodies' spheres; a fixed body's are placed again, as a caller may have
-  // moved it.
+  // The first half also places the moved bodies' spheres and sets their forces to the weight, once it has used the
+  // last ones; a fixed body's spheres are placed again, as a caller may have moved it.
   half_step(sphere_first_half, [&](std::uint32_t b) { first_half(b); }, velocities_kept_, true);
-  for (const std::uint32_t b : fixed_bodies_) place_spheres(b);
+  for (const std::uint32_t b : fixed_bodies_) {
+    place_spheres(b);
+    bodies_.force[b] = bodies_.mass[b] * config_.gravity;
+    bodies_.torque[b].setZero();
+  }
+  forces_reset_ = true;
   compute_forces();
   half_step(sphere_second_half, [&](std::uint32_t b) { second_half(b); }, false, false);
   if (config_.track_energy) {

@@ -268,6 +268,7 @@ class World {
   std::vector<Vec3> evaluated_velocity_, evaluated_angular_velocity_;
   // step()'s first half wrote them as it moved the bodies, so compute_forces() need not copy them.
   bool velocities_kept_ = false;
+  bool forces_reset_ = false;  // step()'s first half set every force to the weight and every torque to zero
   std::vector<contact::ContactEnergy> energy_, next_energy_;  // parallel to contacts_, and scratch for the merge
   contact::EnergyAccount ended_energy_;
   std::vector<double> rotation_error_;  // per body
