@@ -55,7 +55,9 @@ void BM_WorldStepSpheres(benchmark::State& state) {
 BENCHMARK(BM_WorldStepSpheres)->Arg(10000)->Arg(50000)->Unit(benchmark::kMillisecond);
 
 // The rig's slide: one maize grain (42 spheres) lying on a 50 deg steel plate, stepped as it slides; the argument
-// switches the energy account (WorldConfig::track_energy) on.
+// switches the energy account (WorldConfig::track_energy) on. The plate is 2 km long: at about 5 m/s^2 the grain
+// stays on it for the 10^7 steps (9 s) of a long benchmark run (a 2 m plate lost it after 0.9 s, and the benchmark
+// then timed a free flight).
 void BM_GrainSlideStep(benchmark::State& state) {
   const auto grain = scene::default_grain();
   const auto maize = testing::make_material(2 * 1.37e8 * 1.4, 0.4, 1164);
@@ -68,7 +70,7 @@ void BM_GrainSlideStep(benchmark::State& state) {
   axes.col(0) = down, axes.col(1) = n.cross(down), axes.col(2) = n;
   body::Wall plate;
   plate.material = 1;
-  plate.geometry = body::SolidBoxWall{-0.006 * n, Quat(axes), Vec3(1.0, 0.03, 0.006)};
+  plate.geometry = body::SolidBoxWall{-0.006 * n, Quat(axes), Vec3(1000.0, 0.03, 0.006)};
   world.add_wall(plate);
   // Principal axis 3 (the thinnest) along the plate normal: the grain lies flat, just touching.
   world.add_body(0, 0, grain->max_radius() * n, Vec3::Zero(), Quat(axes), Vec3::Zero(), 0);

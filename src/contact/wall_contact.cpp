@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <optional>
 
 namespace cordem::contact {
 
@@ -227,15 +226,88 @@ void sphere_wall_contacts(const Vec3& center, double radius, const body::Wall& w
       wall.geometry);
 }
 
+namespace {
+
+constexpr std::size_t kBoxLanes = 64;
+
+// box_contact's arithmetic for spheres whose centres lie outside the box, in vector lanes, in the order Eigen's SSE2
+// code evaluates it: the transposed rotation times a vector as (m0 v0 + m1 v1) + m2 v2 per coefficient; the rotation
+// times a vector the same for the first two coefficients (one packet) and as m0 v0 + (m1 v1 + m2 v2) for the third;
+// squared norms as (x^2 + y^2) + z^2. So each lane has the bits of one box_contact
+// (BoxContact.ManySpheresAtOnceGiveTheBitsOfOneAtATime checks it, so another Eigen or other flags cannot change it
+// unseen).
+struct BoxLanes {
+  alignas(64) double cx[kBoxLanes], cy[kBoxLanes], cz[kBoxLanes], r[kBoxLanes];
+  alignas(64) double nx[kBoxLanes], ny[kBoxLanes], nz[kBoxLanes], overlap[kBoxLanes];
+  alignas(64) char outside[kBoxLanes], hit[kBoxLanes];
+};
+
+void box_lanes(BoxLanes& l, std::size_t n, const BoxFrame& b) {
+  const Mat3& m = b.to_space;
+  const double m00 = m(0, 0), m01 = m(0, 1), m02 = m(0, 2), m10 = m(1, 0), m11 = m(1, 1), m12 = m(1, 2), m20 = m(2, 0),
+               m21 = m(2, 1), m22 = m(2, 2);
+  const double ox = b.center.x(), oy = b.center.y(), oz = b.center.z();
+  const double hx = b.half_size.x(), hy = b.half_size.y(), hz = b.half_size.z();
+  for (std::size_t j = 0; j < n; ++j) {
+    const double dx = l.cx[j] - ox, dy = l.cy[j] - oy, dz = l.cz[j] - oz;
+    // local = to_space^T (c - centre): row k of the transpose is column k of to_space.
+    const double lx = (m00 * dx + m10 * dy) + m20 * dz;
+    const double ly = (m01 * dx + m11 * dy) + m21 * dz;
+    const double lz = (m02 * dx + m12 * dy) + m22 * dz;
+    const double kx = std::min(std::max(lx, -hx), hx), ky = std::min(std::max(ly, -hy), hy),
+                 kz = std::min(std::max(lz, -hz), hz);
+    const bool outside = kx != lx || ky != ly || kz != lz;
+    const double ex = lx - kx, ey = ly - ky, ez = lz - kz;
+    const double r = l.r[j];
+    const bool near = !((ex * ex + ey * ey) + ez * ez >= r * r);
+    // closest = centre + to_space clamped
+    const double px = ox + ((m00 * kx + m01 * ky) + m02 * kz);
+    const double py = oy + ((m10 * kx + m11 * ky) + m12 * kz);
+    const double pz = oz + (m20 * kx + (m21 * ky + m22 * kz));
+    const double gx = l.cx[j] - px, gy = l.cy[j] - py, gz = l.cz[j] - pz;
+    const double dist = std::sqrt((gx * gx + gy * gy) + gz * gz);
+    const bool centred = dist > 1e-12 * r;  // else the fallback normal, +z
+    l.nx[j] = centred ? gx / dist : 0.0;
+    l.ny[j] = centred ? gy / dist : 0.0;
+    l.nz[j] = centred ? gz / dist : 1.0;
+    l.overlap[j] = r - dist;
+    l.outside[j] = outside;
+    l.hit[j] = outside && near && !(dist >= r);
+  }
+}
+
+}  // namespace
+
 void spheres_wall_contacts(std::span<const Vec3> centers, std::span<const double> radii, const body::Wall& wall,
                            const TriangleGrid* grid, std::vector<std::pair<std::uint32_t, WallHit>>& out) {
   thread_local std::vector<WallHit> hits;
-  const auto* box = std::get_if<body::SolidBoxWall>(&wall.geometry);
-  const std::optional<BoxFrame> frame = box ? std::optional<BoxFrame>(*box) : std::nullopt;
+  if (const auto* box = std::get_if<body::SolidBoxWall>(&wall.geometry)) {
+    // A clump lying on a plate touches it with most of its spheres: they are tested side by side.
+    const BoxFrame frame(*box);
+    BoxLanes l;
+    for (std::size_t begin = 0; begin < centers.size(); begin += kBoxLanes) {
+      const std::size_t n = std::min(kBoxLanes, centers.size() - begin);
+      for (std::size_t j = 0; j < n; ++j) {
+        const Vec3& c = centers[begin + j];
+        l.cx[j] = c.x(), l.cy[j] = c.y(), l.cz[j] = c.z(), l.r[j] = radii[begin + j];
+      }
+      box_lanes(l, n, frame);
+      for (std::size_t j = 0; j < n; ++j) {
+        const auto s = static_cast<std::uint32_t>(begin + j);
+        if (l.hit[j]) {
+          out.emplace_back(s, WallHit{0, Vec3(l.nx[j], l.ny[j], l.nz[j]), l.overlap[j]});
+        } else if (!l.outside[j]) {  // a centre inside the box: box_contact's own branch
+          hits.clear();
+          box_contact(centers[s], radii[s], frame, hits);
+          for (const WallHit& h : hits) out.emplace_back(s, h);
+        }
+      }
+    }
+    return;
+  }
   for (std::uint32_t s = 0; s < centers.size(); ++s) {
     hits.clear();
-    if (frame) box_contact(centers[s], radii[s], *frame, hits);
-    else sphere_wall_contacts(centers[s], radii[s], wall, grid, hits);
+    sphere_wall_contacts(centers[s], radii[s], wall, grid, hits);
     for (const WallHit& h : hits) out.emplace_back(s, h);
   }
 }

@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cmath>
+#include <random>
 #include <vector>
 
 namespace cordem::contact {
@@ -148,6 +149,49 @@ TEST(BoxContact, CornerEdgeAndFaceDistances) {
   ASSERT_EQ(hits.size(), 1u);
   EXPECT_NEAR(hits[0].normal.z(), 1.0, 1e-12);
   EXPECT_NEAR(hits[0].overlap, 0.05, 1e-12);
+}
+
+TEST(BoxContact, ManySpheresAtOnceGiveTheBitsOfOneAtATime) {
+  // spheres_wall_contacts tests a box's spheres in vector lanes; each hit must be sphere_wall_contacts's, bit for
+  // bit: random boxes and spheres around them (faces, edges, corners, misses, a few centres inside).
+  std::mt19937_64 rng(50);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0), size(0.001, 0.05);
+  std::size_t hits_seen = 0, inside_seen = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    body::Wall w;
+    const Quat q = Quat(unit(rng), unit(rng), unit(rng), unit(rng)).normalized();
+    const Vec3 half(size(rng), size(rng), size(rng));
+    const Vec3 centre(unit(rng), unit(rng), unit(rng));
+    w.geometry = body::SolidBoxWall{centre, q, half};
+    const std::size_t n = 1 + static_cast<std::size_t>(trial % 130);  // one lane block and more
+    std::vector<Vec3> c(n);
+    std::vector<double> r(n);
+    for (std::size_t s = 0; s < n; ++s) {
+      const Vec3 local(unit(rng) * 1.4 * half.x(), unit(rng) * 1.4 * half.y(), unit(rng) * 1.4 * half.z());
+      c[s] = centre + q * local;
+      r[s] = 0.3 * size(rng);
+    }
+    std::vector<std::pair<std::uint32_t, WallHit>> many;
+    spheres_wall_contacts(c, r, w, nullptr, many);
+    std::vector<std::pair<std::uint32_t, WallHit>> one_by_one;
+    for (std::uint32_t s = 0; s < n; ++s) {
+      std::vector<WallHit> hits;
+      sphere_wall_contacts(c[s], r[s], w, nullptr, hits);
+      for (const WallHit& h : hits) one_by_one.emplace_back(s, h);
+      const Vec3 local = q.conjugate() * (c[s] - centre);
+      inside_seen += (local.cwiseAbs().array() < half.array()).all();
+    }
+    ASSERT_EQ(many.size(), one_by_one.size()) << "trial " << trial;
+    for (std::size_t k = 0; k < many.size(); ++k) {
+      ASSERT_EQ(many[k].first, one_by_one[k].first) << "trial " << trial;
+      ASSERT_EQ(many[k].second.element, one_by_one[k].second.element);
+      ASSERT_EQ(many[k].second.normal, one_by_one[k].second.normal) << "trial " << trial << " hit " << k;
+      ASSERT_EQ(many[k].second.overlap, one_by_one[k].second.overlap) << "trial " << trial << " hit " << k;
+    }
+    hits_seen += many.size();
+  }
+  EXPECT_GT(hits_seen, 1000u);
+  EXPECT_GT(inside_seen, 100u);
 }
 
 TEST(HertzMindlin, ForcesFollowTheEdemFormulas) {
