@@ -2,6 +2,8 @@
 // SPDX-FileCopyrightText: cordem developers
 #include "contact/wall_contact.hpp"
 
+#include "core/vector_clones.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -242,6 +244,7 @@ struct BoxLanes {
   alignas(64) char outside[kBoxLanes], hit[kBoxLanes];
 };
 
+CORDEM_VECTOR_CLONES
 void box_lanes(BoxLanes& l, std::size_t n, const BoxFrame& b) {
   const Mat3& m = b.to_space;
   const double m00 = m(0, 0), m01 = m(0, 1), m02 = m(0, 2), m10 = m(1, 0), m11 = m(1, 1), m12 = m(1, 2), m20 = m(2, 0),
