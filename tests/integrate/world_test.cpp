@@ -51,26 +51,25 @@ TEST(World, OneSphereInFreeFlightFollowsTheBallisticSolution) {
   EXPECT_NEAR(std::abs(b.orientation[0].dot(exact_orientation)), 1.0, 8.0 * steps * kEps);
   EXPECT_NEAR(b.orientation[0].angularDistance(exact_orientation), 0.0, 1e-9);
 
-  // The free-flight fast-forward replayed step by step moves the body by the same updates: the same bits in far
-  // fewer force evaluations.
-  auto fast = one_sphere_world(true, false);
-  fast.add_body(0, 0, x0, v0, Quat::Identity(), w0, 1);
-  fast.initialize();
-  while (fast.steps() < steps) fast.advance(steps - fast.steps());
-  EXPECT_EQ(fast.steps(), steps);
-  EXPECT_LT(fast.steps_taken(), steps / 10);
+  // The same flight by fast-forwards, in far fewer force evaluations.
+  const auto fast_forwarded = [&](bool exact_free_flight) {
+    auto world = one_sphere_world(true, exact_free_flight);
+    world.add_body(0, 0, x0, v0, Quat::Identity(), w0, 1);
+    world.initialize();
+    while (world.steps() < steps) world.advance(steps - world.steps());
+    EXPECT_EQ(world.steps(), steps);
+    EXPECT_LT(world.steps_taken(), steps / 10);
+    return world;
+  };
+  // Replayed step by step, the body is moved by the same updates: the same bits.
+  const auto fast = fast_forwarded(false);
   EXPECT_EQ(fast.bodies().position[0], b.position[0]);
   EXPECT_EQ(fast.bodies().velocity[0], b.velocity[0]);
   EXPECT_EQ(fast.state_hash(), stepped.state_hash());
 
   // In one exact step per fast-forward (the default): the parabola itself, nearer the analytic solution than the
   // steps' accumulated rounding, and the rotation by |w| t about w.
-  auto exact = one_sphere_world(true, true);
-  exact.add_body(0, 0, x0, v0, Quat::Identity(), w0, 1);
-  exact.initialize();
-  while (exact.steps() < steps) exact.advance(steps - exact.steps());
-  EXPECT_EQ(exact.steps(), steps);
-  EXPECT_LT(exact.steps_taken(), steps / 10);
+  const auto exact = fast_forwarded(true);
   const auto& e = exact.bodies();
   for (int k = 0; k < 3; ++k) {
     EXPECT_NEAR(e.position[0][k], x[k], 64 * kEps * 0.4) << k;
