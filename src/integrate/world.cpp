@@ -169,7 +169,7 @@ void World::find_contacts() {
   wall_hits_.clear();
   const auto& candidates = neighbours_.body_pairs();
   // Pairs of single spheres at their centres of mass, with their bounds as radii: the bounding test is the sphere
-  // test, on the same numbers (update_spheres() copies the position). Their keys are written whether they touch or
+  // test, on the same numbers (the step places them at the position). Their keys are written whether they touch or
   // not, and kept by advancing the count: no branch on an unpredictable test.
   sphere_pair_keys_.resize(candidates.size());
   std::size_t sphere_pairs = 0;
@@ -500,7 +500,7 @@ void World::gather_raw(std::size_t begin, std::size_t end, contact::LawBlock& b,
   const contact::ContactSet& c = contacts_;
   const std::size_t n = end - begin;
   const contact::ContactId* ids = c.id.data() + begin;
-  // Single spheres at their bodies' centres (update_spheres() copies the position): their centres of mass are
+  // Single spheres at their bodies' centres (placed there by the step or update_spheres()): their centres of mass are
   // their centres, which the sweep then reads for both.
   // Where every body is such a sphere, so is every block (a packing of spheres): nothing to look up.
   char centred = 1;
@@ -744,12 +744,14 @@ EnergyBudget World::energy_budget() const {
   return e;
 }
 
+void World::reset_loads(std::size_t b) {
+  bodies_.force[b] = bodies_.mass[b] * config_.gravity;
+  bodies_.torque[b].setZero();
+}
+
 void World::compute_forces() {
   if (!forces_reset_)
-    for (std::size_t b = 0; b < bodies_.size(); ++b) {
-      bodies_.force[b] = bodies_.mass[b] * config_.gravity;
-      bodies_.torque[b].setZero();
-    }
+    for (std::size_t b = 0; b < bodies_.size(); ++b) reset_loads(b);
   forces_reset_ = false;
   find_contacts();
   // Recomputing no contact needs no velocities (a scene in free flight copies nothing).
@@ -835,11 +837,7 @@ void World::half_step(const SphereStep& spheres, const BodyStep& body, bool keep
     const std::uint32_t b = other_moving_bodies_[i];
     body(b);
     if (keep_velocities) evaluated_velocity_[b] = bodies_.velocity[b], evaluated_angular_velocity_[b] = bodies_.angular_velocity[b];
-    if (place) {
-      place_spheres(b);
-      bodies_.force[b] = bodies_.mass[b] * config_.gravity;
-      bodies_.torque[b].setZero();
-    }
+    if (place) place_spheres(b), reset_loads(b);
   });
   // Each body's step is its own: chunks in any order and on any thread give the same bits.
   integrate::SphereColumns columns{bodies_.position.data(),         bodies_.velocity.data(),
@@ -879,11 +877,7 @@ void World::step() {
   // The first half also places the moved bodies' spheres and sets their forces to the weight, once it has used the
   // last ones; a fixed body's spheres are placed again, as a caller may have moved it.
   half_step(sphere_first_half, [&](std::uint32_t b) { first_half(b); }, velocities_kept_, true);
-  for (const std::uint32_t b : fixed_bodies_) {
-    place_spheres(b);
-    bodies_.force[b] = bodies_.mass[b] * config_.gravity;
-    bodies_.torque[b].setZero();
-  }
+  for (const std::uint32_t b : fixed_bodies_) place_spheres(b), reset_loads(b);
   forces_reset_ = true;
   compute_forces();
   half_step(sphere_second_half, [&](std::uint32_t b) { second_half(b); }, false, false);

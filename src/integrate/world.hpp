@@ -168,6 +168,7 @@ class World {
  private:
   void update_spheres();
   void place_spheres(std::size_t body);  // body's sphere centres from its pose
+  void reset_loads(std::size_t body);    // force = its weight, torque = 0 (before the contacts add theirs)
   void compute_forces();
   void find_contacts();
   /// Appends the keys of the touching sphere pairs of two bodies whose bounding spheres overlap.
