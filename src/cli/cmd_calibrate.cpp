@@ -265,8 +265,9 @@ std::pair<CLI::App*, CLI::Option*> add_calibrate(CLI::App& app, const std::share
 
 const RegisterCommand kRegister([](CLI::App& app) {
   auto args = std::make_shared<CalibrateArgs>();
-  const auto [cmd, jobs] = add_calibrate(app, args);
-  cmd->callback([args, jobs] {
+  const auto [cmd, jobs_option] = add_calibrate(app, args);
+  // An init-capture: clang 14 cannot capture a structured binding by name.
+  cmd->callback([args, jobs = jobs_option] {
     args->jobs_given = jobs->count() > 0;
     run(*args);
   });
