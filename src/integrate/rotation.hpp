@@ -49,6 +49,9 @@ Quat rotate_by(const Quat& q, const Vec3& angular_velocity, double dt);
 /// Below this half angle the sine and cosine are known without the library (half_angle_sin_cos).
 inline constexpr double kKnownSinCosBelow = 0x1p-26;
 
+/// The cosine of a half angle below kKnownSinCosBelow (its sine is the angle itself).
+inline double known_half_angle_cos(double half) { return 1.0 - (half * half) * 0.5; }
+
 /// sin and cos of a rotation's half angle, as std::sin and std::cos give them, without the library call where its
 /// values are known: most spheres in a packing turn slowly. Below 2^-26 they are x and 1 - fl(x^2) / 2. Below 2^-27
 /// these are the correctly rounded values, x (x^3/6 is under half an ulp of x) and 1 (fl(x^2) / 2 is under half an
@@ -58,7 +61,7 @@ inline constexpr double kKnownSinCosBelow = 0x1p-26;
 /// library, at random and around the point where that cosine changes from 1 - 2^-53 to 1.
 inline void half_angle_sin_cos(double half, double& sin_half, double& cos_half) {
   if (std::abs(half) < kKnownSinCosBelow) {
-    sin_half = half, cos_half = 1.0 - (half * half) * 0.5;
+    sin_half = half, cos_half = known_half_angle_cos(half);
   } else {
     sin_half = std::sin(half), cos_half = std::cos(half);
   }

@@ -39,7 +39,7 @@ struct SphereLanes {
   for (std::size_t j = 0; j < n; ++j) {
     const double half = 0.5 * l.angle[j];
     l.sin_half[j] = half;
-    l.cos_half[j] = 1.0 - (half * half) * 0.5;
+    l.cos_half[j] = known_half_angle_cos(half);
     any_fast |= !(std::abs(half) < kKnownSinCosBelow);
   }
   if (!any_fast) return;

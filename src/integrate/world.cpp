@@ -173,33 +173,31 @@ void World::find_contacts() {
   // not, and kept by advancing the count: no branch on an unpredictable test.
   sphere_pair_keys_.resize(candidates.size());
   std::size_t sphere_pairs = 0;
-  list_moving_bodies();
-  if (bodies_not_centred_spheres_ == 0 && fixed_bodies_.empty()) {
-    // A packing of such spheres, none fixed: the loop below without its per-pair lookups, from locals (Eigen's
-    // stores may alias anything).
-    const Vec3* const position = bodies_.position.data();
-    const double* const bound = body_bound_.data();
-    const std::uint32_t* const first = body_first_sphere_.data();
-    contact::ContactId* const keys = sphere_pair_keys_.data();
+  // In a packing of such spheres with none fixed (packing), every pair is one: no per-pair lookups. The columns
+  // are read from locals (Eigen's stores may alias anything).
+  const Vec3* const position = bodies_.position.data();
+  const double* const bound = body_bound_.data();
+  const std::uint32_t* const first_sphere = body_first_sphere_.data();
+  contact::ContactId* const keys = sphere_pair_keys_.data();
+  const auto pair_candidates = [&](auto packing) {
     for (const auto& [bi, bj] : candidates) {
+      if constexpr (!decltype(packing)::value)
+        if (bodies_.fixed[bi] && bodies_.fixed[bj]) continue;
       const double reach = bound[bi] + bound[bj];
       const bool touching = !((position[bi] - position[bj]).squaredNorm() >= reach * reach);
-      keys[sphere_pairs] = {-1, first[bi], first[bj]};
-      sphere_pairs += touching ? 1 : 0;
-    }
-  } else {
-    for (const auto& [bi, bj] : candidates) {
-      if (bodies_.fixed[bi] && bodies_.fixed[bj]) continue;
-      const double reach = body_bound_[bi] + body_bound_[bj];
-      const bool touching = !((bodies_.position[bi] - bodies_.position[bj]).squaredNorm() >= reach * reach);
-      if (centred_sphere_[bi] && centred_sphere_[bj]) {
-        sphere_pair_keys_[sphere_pairs] = {-1, body_first_sphere_[bi], body_first_sphere_[bj]};
+      if (decltype(packing)::value || (centred_sphere_[bi] && centred_sphere_[bj])) {
+        keys[sphere_pairs] = {-1, first_sphere[bi], first_sphere[bj]};
         sphere_pairs += touching ? 1 : 0;
       } else if (touching) {
         add_sphere_pairs(bi, bj);
       }
     }
-  }
+  };
+  list_moving_bodies();
+  if (bodies_not_centred_spheres_ == 0 && fixed_bodies_.empty())
+    pair_candidates(std::true_type{});
+  else
+    pair_candidates(std::false_type{});
   // Spheres of lower bodies have lower indices, so pairs of single spheres are in (a, b) order already; a clump's
   // spheres pair with several bodies in turn and need the sort.
   if (keys_.empty()) {
@@ -749,17 +747,15 @@ void World::reset_loads(std::size_t b) {
   bodies_.torque[b].setZero();
 }
 
-void World::compute_forces() {
-  if (!forces_reset_)
+void World::compute_forces(bool prepared_by_step) {
+  if (!prepared_by_step)
     for (std::size_t b = 0; b < bodies_.size(); ++b) reset_loads(b);
-  forces_reset_ = false;
   find_contacts();
   // Recomputing no contact needs no velocities (a scene in free flight copies nothing).
-  if (results_on_request_ && !contacts_.empty() && !velocities_kept_) {
+  if (results_on_request_ && !contacts_.empty() && !prepared_by_step) {
     evaluated_velocity_.assign(bodies_.velocity.begin(), bodies_.velocity.end());
     evaluated_angular_velocity_.assign(bodies_.angular_velocity.begin(), bodies_.angular_velocity.end());
   }
-  velocities_kept_ = false;
   evaluate_contacts();  // adds the contact forces and torques
 }
 
@@ -867,8 +863,8 @@ void World::step() {
   list_moving_bodies();
   // With contact results on request, the evaluation's velocities are kept as the first half writes them (instead
   // of a copy of every body's afterwards); fixed bodies keep whatever velocity they were given.
-  velocities_kept_ = results_on_request_;
-  if (velocities_kept_) {
+  const bool keep_velocities = results_on_request_;
+  if (keep_velocities) {
     evaluated_velocity_.resize(bodies_.size());
     evaluated_angular_velocity_.resize(bodies_.size());
     for (const std::uint32_t b : fixed_bodies_)
@@ -876,10 +872,9 @@ void World::step() {
   }
   // The first half also places the moved bodies' spheres and sets their forces to the weight, once it has used the
   // last ones; a fixed body's spheres are placed again, as a caller may have moved it.
-  half_step(sphere_first_half, [&](std::uint32_t b) { first_half(b); }, velocities_kept_, true);
+  half_step(sphere_first_half, [&](std::uint32_t b) { first_half(b); }, keep_velocities, true);
   for (const std::uint32_t b : fixed_bodies_) place_spheres(b), reset_loads(b);
-  forces_reset_ = true;
-  compute_forces();
+  compute_forces(true);
   half_step(sphere_second_half, [&](std::uint32_t b) { second_half(b); }, false, false);
   if (config_.track_energy) {
     account_energy(!energy_primed_);

@@ -169,7 +169,9 @@ class World {
   void update_spheres();
   void place_spheres(std::size_t body);  // body's sphere centres from its pose
   void reset_loads(std::size_t body);    // force = its weight, torque = 0 (before the contacts add theirs)
-  void compute_forces();
+  /// The weights, the contacts and their loads. prepared_by_step: step()'s first half has already set the loads to
+  /// the weights and kept the velocities the evaluation sees (contact results on request).
+  void compute_forces(bool prepared_by_step = false);
   void find_contacts();
   /// Appends the keys of the touching sphere pairs of two bodies whose bounding spheres overlap.
   void add_sphere_pairs(std::uint32_t body_i, std::uint32_t body_j);
@@ -267,9 +269,6 @@ class World {
   bool results_on_request_ = false;
   bool results_kept_ = true;
   std::vector<Vec3> evaluated_velocity_, evaluated_angular_velocity_;
-  // step()'s first half wrote them as it moved the bodies, so compute_forces() need not copy them.
-  bool velocities_kept_ = false;
-  bool forces_reset_ = false;  // step()'s first half set every force to the weight and every torque to zero
   std::vector<contact::ContactEnergy> energy_, next_energy_;  // parallel to contacts_, and scratch for the merge
   contact::EnergyAccount ended_energy_;
   std::vector<double> rotation_error_;  // per body
